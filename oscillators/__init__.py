@@ -1,1 +1,57 @@
-"""oscillators package."""
+"""Coupled-oscillator controllers as CasADi models compiled to C, and their analysis.
+
+The CPG core: :class:`CpgNetwork` (amplitude-controlled phase oscillators on a
+:class:`CouplingGraph`), compiled fixed-step :class:`Simulator` runs, batch evaluation,
+an adaptive reference, and the compile-and-cache path :func:`compile_function` that every
+controller of the toolkit goes through.
+"""
+
+from .compile import BufferedCall, CompileOptions, cache_dir, compile_function, find_compiler
+from .cpg import STATE_NAMES, CpgNetwork, oscillator_function
+from .errors import (
+    CompilationError,
+    CompilerNotFoundError,
+    LoopConsistencyError,
+    NetworkError,
+    OscillatorError,
+    ParameterError,
+)
+from .graph import (
+    Coupling,
+    CouplingGraph,
+    chain,
+    from_connection_graph,
+    resolve_biases,
+    ring,
+    star,
+)
+from .integrate import METHODS, Simulator, Trajectory, discrete_step, reference_solution
+
+__all__ = [
+    "METHODS",
+    "STATE_NAMES",
+    "BufferedCall",
+    "CompilationError",
+    "CompileOptions",
+    "CompilerNotFoundError",
+    "Coupling",
+    "CouplingGraph",
+    "CpgNetwork",
+    "LoopConsistencyError",
+    "NetworkError",
+    "OscillatorError",
+    "ParameterError",
+    "Simulator",
+    "Trajectory",
+    "cache_dir",
+    "chain",
+    "compile_function",
+    "discrete_step",
+    "find_compiler",
+    "from_connection_graph",
+    "oscillator_function",
+    "reference_solution",
+    "resolve_biases",
+    "ring",
+    "star",
+]
