@@ -1,7 +1,22 @@
 """Identification of servos and sensors: potentiometer calibration, noise, Kalman filters."""
 
 from identification._calibration import Calibration
+from identification._consistency import ConsistencyTest, chi2_band, nees, nees_test, nis_test
+from identification._cpg_dynamics import (
+    CpgDynamicsReport,
+    analyse_cpg_amplitude,
+    cpg_amplitude_step,
+    cpg_amplitude_system,
+    cpg_settling_time,
+)
 from identification._fit_calibration import CalibrationConfig, fit_calibration
+from identification._kalman import (
+    FilterResult,
+    SmootherResult,
+    make_filter,
+    rts_smooth,
+    run_filter,
+)
 from identification._noise import (
     HeteroscedasticityTest,
     PotentiometerNoise,
@@ -9,6 +24,13 @@ from identification._noise import (
     fit_noise_model,
 )
 from identification._polymap import MonotonicityReport, PolynomialMap
+from identification._process_models import (
+    ProcessModel,
+    constant_acceleration_model,
+    constant_velocity_model,
+    sinusoidal_model,
+    van_loan,
+)
 from identification._regression import (
     DegreeSelection,
     ScaledLeastSquares,
@@ -18,6 +40,7 @@ from identification._regression import (
     select_degree,
     train_test_split,
 )
+from identification._servo import ServoFit, ServoModel, ServoResponse, fit_servo_model
 from identification._sweeps import SweepData, read_sweeps_csv, write_sweeps_csv
 from identification._synth import (
     SineMotion,
@@ -26,6 +49,7 @@ from identification._synth import (
     synthesize_trace,
 )
 from identification._trace import TraceData, read_trace_csv, write_trace_csv
+from identification._tuning import TuningResult, dominant_frequency, tune_noise
 from identification.errors import (
     CalibrationFileError,
     CalibrationRangeError,
@@ -39,7 +63,10 @@ __all__ = [
     "CalibrationConfig",
     "CalibrationFileError",
     "CalibrationRangeError",
+    "ConsistencyTest",
+    "CpgDynamicsReport",
     "DegreeSelection",
+    "FilterResult",
     "FitError",
     "HeteroscedasticityTest",
     "IdentificationError",
@@ -47,23 +74,47 @@ __all__ = [
     "MonotonicityReport",
     "PolynomialMap",
     "PotentiometerNoise",
+    "ProcessModel",
     "ScaledLeastSquares",
+    "ServoFit",
+    "ServoModel",
+    "ServoResponse",
     "SineMotion",
+    "SmootherResult",
     "Split",
     "SweepData",
     "SynthSweepConfig",
     "TraceData",
+    "TuningResult",
+    "analyse_cpg_amplitude",
     "breusch_pagan_test",
+    "chi2_band",
+    "constant_acceleration_model",
+    "constant_velocity_model",
+    "cpg_amplitude_step",
+    "cpg_amplitude_system",
+    "cpg_settling_time",
+    "dominant_frequency",
     "fit_calibration",
     "fit_noise_model",
     "fit_polynomial",
+    "fit_servo_model",
+    "make_filter",
+    "nees",
+    "nees_test",
+    "nis_test",
     "read_sweeps_csv",
     "read_trace_csv",
+    "rts_smooth",
+    "run_filter",
     "scaled_cost",
     "select_degree",
+    "sinusoidal_model",
     "synthesize_sweeps",
     "synthesize_trace",
     "train_test_split",
+    "tune_noise",
+    "van_loan",
     "write_sweeps_csv",
     "write_trace_csv",
 ]

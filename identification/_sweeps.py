@@ -129,8 +129,9 @@ def _check_segments(path: Path, rows: list[int], cols: dict[str, list]) -> None:
         if step == 0:
             raise CalibrationFileError(
                 path,
-                f"duplicate angle {cols['angle_deg'][i]} deg in a {cols['direction'][i]!r} sweep of "
-                f"servo {cols['servo'][i]!r} (previous row has the same angle); remove one of them",
+                f"duplicate angle {cols['angle_deg'][i]} deg in a {cols['direction'][i]!r} "
+                f"sweep of servo {cols['servo'][i]!r} (previous row has the same angle); "
+                "remove one of them",
                 row=rows[i],
                 column="angle_deg",
             )
