@@ -3,20 +3,31 @@
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
+from multibody._sensors import PotentiometerModel, Sensors
+from multibody._settings import CONTACT_PRESETS, ContactSettings, SimSettings, SolverSettings
+from multibody._sim import RobotSim, build_robot
 from multibody.errors import MorphologyError, MultibodyError, SettingsError, SimulationDiverged
 
 __all__ = [
+    "CONTACT_PRESETS",
     "FUTABA_S3003",
     "YAMOR_SERVO",
     "Connection",
+    "ContactSettings",
     "MorphologyError",
     "Morphology",
     "MultibodyError",
     "PartInstance",
     "PartType",
+    "PotentiometerModel",
+    "RobotSim",
+    "Sensors",
     "ServoSpec",
     "SettingsError",
+    "SimSettings",
     "SimulationDiverged",
+    "SolverSettings",
+    "build_robot",
     "builtin_morphologies",
     "load_morphology",
     "parse_morphology",

@@ -1,0 +1,260 @@
+"""Assembling the Exudyn system of a morphology: rigid clusters, hinges, servos, contacts."""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field
+
+import numpy as np
+
+sys.exudynFast = True  # fast build without range checks (must precede the first import)
+import exudyn as exu  # noqa: E402
+import exudyn.itemInterface as eii  # noqa: E402
+from exudyn.advancedUtilities import CreateSymbolicUserFunction  # noqa: E402
+from exudyn.utilities import InertiaCuboid, InertiaCylinder, RigidBodyInertia  # noqa: E402
+
+from multibody._morphology import Morphology, Segment  # noqa: E402
+from multibody._parts import Block, ServoSpec  # noqa: E402
+from multibody._settings import ContactSettings, SimSettings  # noqa: E402
+
+esym = exu.symbolic
+
+
+@dataclass
+class BuiltSystem:
+    """Handles of an assembled Exudyn system (internal to :class:`RobotSim`)."""
+
+    sc: object
+    mbs: object
+    body_names: list[str]
+    body_objects: list[int]
+    body_nodes: list[int]
+    body_ref: list[np.ndarray]  # 4x4 reference pose of each body frame (world)
+    segment_body: dict[Segment, int]
+    springs: list[int]
+    servos: list[ServoSpec]
+    contacts: list[int]
+    contact_body: list[int]
+    marker_body: int
+    marker_local: np.ndarray
+    z_shift: float
+    symbolic: list = field(default_factory=list)
+
+
+def _block_inertia_com(b: Block) -> np.ndarray:
+    """Inertia tensor of a block about its centre, in the part frame, kg m^2."""
+    if b.sides == 0:
+        vol = float(np.prod(b.size))
+        return np.asarray(InertiaCuboid(b.mass / vol, list(b.size)).InertiaCOM())
+    a, _, h = b.size
+    radius = a * 1.05  # cylinder of about the prism's area
+    cyl = InertiaCylinder(b.mass / (math.pi * radius**2 * h), h, radius, 2)
+    return np.asarray(cyl.InertiaCOM())
+
+
+def _compose_inertia(items: list[tuple[float, np.ndarray, np.ndarray]]) -> RigidBodyInertia:
+    """Combine (mass, com, inertia about com) items given in one body frame."""
+    mass = sum(m for m, _, _ in items)
+    com = sum(m * c for m, c, _ in items) / mass
+    j = np.zeros((3, 3))
+    for m, c, jc in items:
+        d = c - com
+        # parallel axis: J += Jc + m (|d|^2 I - d d^T)
+        j += jc + m * (d @ d * np.eye(3) - np.outer(d, d))
+    return RigidBodyInertia(mass=mass, inertiaTensor=j, com=com, inertiaTensorAtCOM=True)
+
+
+def _contact_points(b: Block, r: float, corners: str) -> np.ndarray:
+    """Corner-sphere centres of a block in the part frame, inset by r."""
+    v = b.vertices()
+    c = np.asarray(b.center)
+    if b.sides == 0:
+        centres = v - r * np.sign(v - c)
+    else:
+        d = v - c
+        horiz = d.copy()
+        horiz[:, 2] = 0.0
+        horiz /= np.linalg.norm(horiz, axis=1, keepdims=True)
+        centres = v - r * horiz - r * np.sign(d[:, 2:3]) * np.array([0.0, 0.0, 1.0])
+    return centres
+
+
+def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.ndarray:
+    """Contact-sphere centres (part frame) of block ``b``.
+
+    ``"bottom"``: the vertices on the block's face nearest the ground at zero joint angles,
+    without those on a module's hinge plane (the two halves' inner corners coincide there and
+    only add contact events); ``"all"``: every vertex.
+    """
+    pts = _contact_points(b, cs.sphere_radius, cs.corners)
+    if cs.corners == "all":
+        return pts
+    world_z = (pts @ pose[:3, :3].T + pose[:3, 3])[:, 2]
+    pts = pts[world_z < world_z.min() + 1e-6]
+    if pt.active:
+        axis = np.asarray(pt.hinge_axis)
+        raw = b.vertices()[world_z < world_z.min() + 1e-6]
+        rel = raw - np.asarray(pt.hinge_origin)
+        rel_perp = rel - np.outer(rel @ axis, axis)
+        # drop corners on the hinge plane (x = hinge x in the module frame)
+        keep = np.abs(rel_perp[:, 0]) > 1e-9
+        pts = pts[keep]
+    return pts
+
+
+def _servo_function(servo: ServoSpec):
+    """Servo torque law for the torsional spring-damper's symbolic user function."""
+    tau, wnl, db = servo.max_torque, servo.no_load_speed, servo.dead_band
+
+    def spring_torque(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
+        e = rotation - offset
+        # dead band: e_db = sign(e) max(|e| - db, 0)
+        e_db = esym.sign(e) * esym.max(esym.abs(e) - db, 0.0)
+        # PD drive torque u = -(k e_db + d w); torque-speed curve limits driving torque
+        u = -(stiffness * e_db + damping * angularVelocity)
+        hi = tau * esym.min(esym.max(1.0 - angularVelocity / wnl, 0.0), 1.0)
+        lo = -tau * esym.min(esym.max(1.0 + angularVelocity / wnl, 0.0), 1.0)
+        u = esym.min(esym.max(u, lo), hi)
+        return -u  # the connector expects the restoring torque
+
+    return spring_torque
+
+
+def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
+    """Create and assemble the Exudyn system of ``morph`` at zero joint angles."""
+    cs: ContactSettings = settings.contact_settings
+    poses = morph.segment_poses()
+    # contact candidates in world, to place the robot on the ground
+    lowest = np.inf
+    for p in morph.parts:
+        for seg, blocks in p.part_type.blocks.items():
+            t = poses[(p.name, seg)]
+            for b in blocks:
+                pts = _contact_points(b, cs.sphere_radius, cs.corners) @ t[:3, :3].T + t[:3, 3]
+                lowest = min(lowest, float(pts[:, 2].min()))
+    z_shift = cs.sphere_radius - lowest
+    for k in poses:
+        poses[k] = poses[k].copy()
+        poses[k][2, 3] += z_shift
+
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddObject(eii.ObjectGround())
+    m_ground = mbs.AddMarker(
+        eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, -cs.ground_radius])
+    )
+    names, objs, nodes, refs, seg_body = [], [], [], [], {}
+    contacts, contact_body = [], []
+    for ci, cluster in enumerate(morph.clusters):
+        t_body = poses[cluster[0]]
+        items = []
+        local_pts = []
+        for seg in cluster:
+            rel = np.linalg.inv(t_body) @ poses[seg]
+            for b in morph.part(seg[0]).part_type.blocks[seg[1]]:
+                r = rel[:3, :3]
+                c = r @ np.asarray(b.center) + rel[:3, 3]
+                items.append((b.mass, c, r @ _block_inertia_com(b) @ r.T))
+                pts = _select_corners(morph.part(seg[0]).part_type, b, poses[seg], cs)
+                local_pts.extend(list(pts @ rel[:3, :3].T + rel[:3, 3]))
+            seg_body[seg] = ci
+        obj = mbs.CreateRigidBody(
+            inertia=_compose_inertia(items),
+            referencePosition=list(t_body[:3, 3]),
+            referenceRotationMatrix=t_body[:3, :3].tolist(),
+            gravity=[0.0, 0.0, -settings.gravity],
+        )
+        names.append("+".join(f"{p}.{s}" for p, s in cluster))
+        objs.append(obj)
+        nodes.append(mbs.GetObject(obj)["nodeNumber"])
+        refs.append(t_body)
+        for lp in local_pts:
+            mk = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(lp)))
+            nd = mbs.AddNode(
+                eii.NodeGenericData(
+                    numberOfDataCoordinates=4, initialCoordinates=[0.1, 0.0, 0.0, 0.0]
+                )
+            )
+            co = mbs.AddObject(
+                eii.ObjectContactSphereSphere(
+                    markerNumbers=[m_ground, mk],
+                    nodeNumber=nd,
+                    spheresRadii=[cs.ground_radius, cs.sphere_radius],
+                    dynamicFriction=settings.cof,
+                    frictionProportionalZone=cs.friction_regularization,
+                    contactStiffness=cs.stiffness,
+                    contactDamping=cs.damping,
+                    impactModel=0,
+                )
+            )
+            contacts.append(co)
+            contact_body.append(ci)
+
+    springs, servos, symbolic = [], [], []
+    for m in morph.module_names:
+        pt = morph.part(m).part_type
+        ta = poses[(m, "a")]
+        origin = ta[:3, :3] @ np.asarray(pt.hinge_origin) + ta[:3, 3]
+        axis = ta[:3, :3] @ np.asarray(pt.hinge_axis)
+        e1 = ta[:3, :3] @ np.array([0.0, 0.0, 1.0])
+        e1 = e1 - (e1 @ axis) * axis
+        e1 /= np.linalg.norm(e1)
+        r_h = np.column_stack([e1, np.cross(axis, e1), axis])
+        b0, b1 = seg_body[(m, "a")], seg_body[(m, "b")]
+        mk, rm = [], []
+        for b in (b0, b1):
+            tb = refs[b]
+            loc = tb[:3, :3].T @ (origin - tb[:3, 3])
+            mk.append(
+                mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=objs[b], localPosition=list(loc)))
+            )
+            rm.append((tb[:3, :3].T @ r_h).tolist())
+        mbs.AddObject(
+            eii.ObjectJointRevoluteZ(markerNumbers=mk, rotationMarker0=rm[0], rotationMarker1=rm[1])
+        )
+        servo = pt.servo
+        uf = CreateSymbolicUserFunction(
+            mbs,
+            _servo_function(servo),
+            "springTorqueUserFunction",
+            itemTypeName="ObjectConnectorTorsionalSpringDamper",
+        )
+        symbolic.append(uf)
+        sp = mbs.AddObject(
+            eii.ObjectConnectorTorsionalSpringDamper(
+                markerNumbers=mk,
+                stiffness=servo.stiffness,
+                damping=servo.damping,
+                rotationMarker0=rm[0],
+                rotationMarker1=rm[1],
+                offset=0.0,
+                springTorqueUserFunction=uf,
+            )
+        )
+        springs.append(sp)
+        servos.append(servo)
+    marker_seg = (morph.marker_part, "a")
+    mpt = morph.part(morph.marker_part).part_type
+    c_local = np.mean([np.asarray(b.center) for b in mpt.blocks["a"]], axis=0)
+    mb = seg_body[marker_seg]
+    rel = np.linalg.inv(refs[mb]) @ poses[marker_seg]
+    marker_local = rel[:3, :3] @ c_local + rel[:3, 3]
+    mbs.Assemble()
+    return BuiltSystem(
+        sc,
+        mbs,
+        names,
+        objs,
+        nodes,
+        refs,
+        seg_body,
+        springs,
+        servos,
+        contacts,
+        contact_body,
+        mb,
+        marker_local,
+        z_shift,
+        symbolic,
+    )

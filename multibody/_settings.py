@@ -1,0 +1,150 @@
+"""Simulation settings: contact model presets and solver settings, as frozen dataclasses."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+from multibody.errors import SettingsError
+
+
+@dataclass(frozen=True)
+class ContactSettings:
+    """Penalty contact of corner spheres against a huge ground sphere (a plane in practice).
+
+    Parameters
+    ----------
+    stiffness : float
+        Normal contact stiffness per corner, N/m.
+    damping : float
+        Normal contact damping per corner, N s/m.
+    friction_regularization : float
+        Velocity below which Coulomb friction is proportional to slip velocity, m/s.
+    sphere_radius : float
+        Radius of the corner contact spheres, m.
+    ground_radius : float
+        Radius of the ground sphere, m (1e4 m: 12.5 um drop at 0.5 m from the origin).
+    corners : str
+        ``"bottom"``: the 4 corners of each block that face the ground at zero joint angles
+        (enough for crawling); ``"all"``: every block vertex (robots that roll or flip).
+    """
+
+    stiffness: float = 1.0e4
+    damping: float = 10.0
+    friction_regularization: float = 1.0e-2
+    sphere_radius: float = 2.0e-3
+    ground_radius: float = 1.0e4
+    corners: str = "bottom"
+
+
+#: Validated default contact (see the reference test) and a softer, faster one for sweeps.
+CONTACT_PRESETS: dict[str, ContactSettings] = {
+    "default": ContactSettings(),
+    "sweep": ContactSettings(stiffness=1.0e3, damping=3.0, friction_regularization=2.0e-2),
+}
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """Generalized-alpha settings (the levers measured in ENGINES.md).
+
+    Parameters
+    ----------
+    step_size : float
+        Maximum step, s.
+    spectral_radius : float
+        Generalized-alpha spectral radius at infinity (1.0 blew up on contact).
+    relative_tolerance : float
+        Newton relative tolerance.
+    absolute_tolerance : float
+        Newton absolute tolerance.
+    modified_newton : bool
+        Reuse the Jacobian over steps (modified Newton).
+    contractivity : float
+        Modified-Newton contractivity limit before a Jacobian update.
+    max_modified_iterations : int
+        Modified-Newton iterations before the Jacobian is updated.
+    adaptive_step : bool
+        Adaptive step reduction on Newton failure (must stay on with contact).
+    use_recommended_step : bool
+        Let contact events cut the step (must stay on: otherwise bodies fall through).
+    min_step : float
+        Smallest step before the solver gives up, s.
+    dense : bool
+        Use the EigenDense linear solver (fast for these small systems).
+    """
+
+    step_size: float = 5.0e-3
+    spectral_radius: float = 0.8
+    relative_tolerance: float = 3.0e-3
+    absolute_tolerance: float = 1.0e-10
+    modified_newton: bool = True
+    contractivity: float = 0.4
+    max_modified_iterations: int = 20
+    adaptive_step: bool = True
+    use_recommended_step: bool = True
+    min_step: float = 1.0e-7
+    dense: bool = True
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """Everything that configures one simulation run.
+
+    Parameters
+    ----------
+    cof : float
+        Coulomb coefficient of friction between modules and ground.
+    contact : str or ContactSettings
+        A preset name (``"default"``, validated; ``"sweep"``, softer and faster) or settings.
+    solver : SolverSettings
+        Time-integration settings.
+    gravity : float
+        Gravitational acceleration, m/s^2 (acting along -z).
+    max_speed : float
+        A body faster than this is reported as diverged, m/s.
+    max_angular_speed : float
+        A body spinning faster than this is reported as diverged, rad/s.
+    """
+
+    cof: float = 0.8
+    contact: str | ContactSettings = "default"
+    solver: SolverSettings = field(default_factory=SolverSettings)
+    gravity: float = 9.81
+    max_speed: float = 20.0
+    max_angular_speed: float = 500.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.cof) and self.cof >= 0.0):
+            raise SettingsError(f"SimSettings.cof must be a finite number >= 0, got {self.cof}")
+        if isinstance(self.contact, str) and self.contact not in CONTACT_PRESETS:
+            raise SettingsError(
+                f"SimSettings.contact: unknown preset {self.contact!r}; "
+                f"use one of {sorted(CONTACT_PRESETS)} or a ContactSettings"
+            )
+        if not self.solver.step_size > 0:
+            raise SettingsError(
+                f"SolverSettings.step_size must be > 0, got {self.solver.step_size}"
+            )
+
+    @property
+    def contact_settings(self) -> ContactSettings:
+        """The resolved :class:`ContactSettings`."""
+        if isinstance(self.contact, ContactSettings):
+            return self.contact
+        return CONTACT_PRESETS[self.contact]
+
+    @classmethod
+    def reference(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:
+        """Stiff-solver, small-step reference of the same physics (same contact model).
+
+        Step 0.5 ms, spectral radius 0.9, Newton relative tolerance 1e-7, full Jacobian updates.
+        """
+        solver = SolverSettings(
+            step_size=5.0e-4, spectral_radius=0.9, relative_tolerance=1e-7, modified_newton=False
+        )
+        return cls(cof=cof, contact=contact, solver=solver)
+
+    def with_(self, **changes: object) -> SimSettings:
+        """Copy with some fields changed."""
+        return replace(self, **changes)

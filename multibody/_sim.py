@@ -1,0 +1,341 @@
+"""The stepping API: :class:`RobotSim` (build once, reset, set targets, advance, read sensors)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from multibody._build import BuiltSystem, build_system, exu
+from multibody._geometry import euler_angles_zyx
+from multibody._morphology import Morphology
+from multibody._sensors import Sensors
+from multibody._settings import SimSettings
+from multibody.errors import SettingsError, SimulationDiverged
+
+_OV = exu.OutputVariableType
+_CFG = exu.ConfigurationType
+
+
+def _ep_from_matrix(rot: np.ndarray) -> np.ndarray:
+    from exudyn.rigidBodyUtilities import RotationMatrix2EulerParameters
+
+    return np.asarray(RotationMatrix2EulerParameters(rot))
+
+
+class RobotSim:
+    """A robot in Exudyn that a co-simulation master can step.
+
+    The system is assembled once; :meth:`advance` continues the same solver (no re-assembly, no
+    re-initialisation), :meth:`set_targets` only writes the servos' set-point parameters.
+
+    Parameters
+    ----------
+    morph : Morphology
+        The robot.
+    settings : SimSettings
+        Contact, friction and solver settings.
+    """
+
+    def __init__(self, morph: Morphology, settings: SimSettings | None = None) -> None:
+        self.morphology = morph
+        self.settings = settings or SimSettings()
+        self._sys: BuiltSystem = build_system(morph, self.settings)
+        self._q_lo = np.array([s.q_min for s in self._sys.servos])
+        self._q_hi = np.array([s.q_max for s in self._sys.servos])
+        self._targets = np.zeros(self.n_joints)
+        self._sim = self._make_settings()
+        self._solver = exu.MainSolverImplicitSecondOrder()
+        ode2 = self._sys.mbs.systemData.GetODE2Coordinates(configuration=_CFG.Initial)
+        self._ode2_initial = np.asarray(ode2).copy()
+        self._ref_coords = np.asarray(
+            self._sys.mbs.systemData.GetODE2Coordinates(configuration=_CFG.Reference)
+        ).copy()
+        self._node_slices = [self._sys.mbs.GetNodeODE2Index(n) for n in self._sys.body_nodes]
+        self.reset()
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def n_joints(self) -> int:
+        """Number of actuated hinges."""
+        return len(self._sys.springs)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Hinge names in joint order."""
+        return self.morphology.joint_names
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        """Rigid bodies (clusters of rigidly connected segments)."""
+        return tuple(self._sys.body_names)
+
+    @property
+    def time(self) -> float:
+        """Simulated time since the last reset, s."""
+        return float(self._solver.it.currentTime)
+
+    @property
+    def solver_steps(self) -> int:
+        """Time steps taken since the last reset."""
+        return int(self._solver.it.currentStepIndex)
+
+    def _make_settings(self):
+        s = exu.SimulationSettings()
+        sv = self.settings.solver
+        ti = s.timeIntegration
+        ti.endTime = sv.step_size
+        ti.numberOfSteps = 1
+        ti.verboseMode = 0
+        ti.generalizedAlpha.spectralRadius = sv.spectral_radius
+        ti.generalizedAlpha.computeInitialAccelerations = True
+        ti.newton.relativeTolerance = sv.relative_tolerance
+        ti.newton.absoluteTolerance = sv.absolute_tolerance
+        ti.newton.useModifiedNewton = sv.modified_newton
+        ti.newton.modifiedNewtonContractivity = sv.contractivity
+        ti.newton.maxModifiedNewtonIterations = sv.max_modified_iterations
+        ti.adaptiveStep = sv.adaptive_step
+        ti.minimumStepSize = sv.min_step
+        ti.discontinuous.useRecommendedStepSize = sv.use_recommended_step
+        if sv.dense:
+            s.linearSolverType = exu.LinearSolverType.EigenDense
+        s.solutionSettings.writeSolutionToFile = False
+        s.solutionSettings.sensorsWritePeriod = 1e9
+        s.displayComputationTime = False
+        s.displayStatistics = False
+        return s
+
+    # ------------------------------------------------------------------ stepping API
+    def reset(self, q0: np.ndarray | None = None) -> None:
+        """Put the robot back on the ground at joint angles ``q0`` (rad), at rest, time 0.
+
+        The system is not rebuilt; the solver is re-initialised once. Set-points are set to
+        ``q0`` (clipped). Robots with closed kinematic loops accept only zero angles.
+
+        Parameters
+        ----------
+        q0 : ndarray, optional
+            Joint angles, rad, shape (n_joints,); zeros by default.
+        """
+        q = np.zeros(self.n_joints) if q0 is None else self._check_q(q0, "q0")
+        q = np.clip(q, self._q_lo, self._q_hi)
+        mbs = self._sys.mbs
+        if np.any(q != 0.0) and self.morphology.has_loops:
+            raise SettingsError(
+                f"reset(q0): robot {self.morphology.name!r} has a closed kinematic loop; "
+                "only q0 = 0 is supported"
+            )
+        coords = self._coordinates_for(q)
+        mbs.systemData.SetODE2Coordinates(coordinates=coords.tolist(), configuration=_CFG.Initial)
+        zeros = [0.0] * len(coords)
+        mbs.systemData.SetODE2Coordinates_t(coordinates=zeros, configuration=_CFG.Initial)
+        for co in self._sys.contacts:
+            nd = mbs.GetObject(co)["nodeNumber"]
+            mbs.SetNodeParameter(nd, "initialCoordinates", [0.1, 0.0, 0.0, 0.0])
+        self.set_targets(q)
+        self._sim.timeIntegration.startTime = 0.0
+        self._sim.timeIntegration.endTime = self.settings.solver.step_size
+        self._solver.InitializeSolver(mbs, self._sim)
+        self._solver.it.endTime = 0.0
+        self._ticks = 0
+        self._check(where="reset")
+
+    def _coordinates_for(self, q: np.ndarray) -> np.ndarray:
+        if not np.any(q):
+            return self._ode2_initial.copy()
+        poses = self.morphology.segment_poses(q)
+        # keep the first body where it was; drop the robot onto the ground
+        first = self.morphology.clusters[0][0]
+        shift = self._sys.body_ref[0] @ np.linalg.inv(poses[first])
+        coords = np.zeros_like(self._ref_coords)
+        for bi, cluster in enumerate(self.morphology.clusters):
+            t = shift @ poses[cluster[0]]
+            idx = self._node_slices[bi]
+            ref = self._ref_coords[idx : idx + 7]
+            coords[idx : idx + 3] = t[:3, 3] - ref[:3]
+            coords[idx + 3 : idx + 7] = _ep_from_matrix(t[:3, :3]) - ref[3:7]
+        coords[self._z_indices()] += self._lift(q, shift, poses)
+        return coords
+
+    def _z_indices(self) -> list[int]:
+        return [i + 2 for i in self._node_slices]
+
+    def _lift(self, q, shift, poses) -> float:
+        from multibody._build import _contact_points
+
+        cs = self.settings.contact_settings
+        lowest = np.inf
+        for p in self.morphology.parts:
+            for seg, blocks in p.part_type.blocks.items():
+                t = shift @ poses[(p.name, seg)]
+                for b in blocks:
+                    pts = _contact_points(b, cs.sphere_radius, cs.corners)
+                    lowest = min(lowest, float((pts @ t[:3, :3].T + t[:3, 3])[:, 2].min()))
+        return cs.sphere_radius - lowest
+
+    def _check_q(self, q: np.ndarray, what: str) -> np.ndarray:
+        arr = np.asarray(q, dtype=float).reshape(-1)
+        if arr.shape != (self.n_joints,):
+            raise SettingsError(
+                f"{what} must have shape ({self.n_joints},) for joints {self.joint_names}, "
+                f"got shape {np.shape(q)}"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise SettingsError(f"{what} must be finite, got {arr}")
+        return arr
+
+    def set_targets(self, q_ref: np.ndarray) -> None:
+        """Servo set-points, rad, shape (n_joints,), clipped to each servo's range."""
+        q = np.clip(self._check_q(q_ref, "q_ref"), self._q_lo, self._q_hi)
+        mbs = self._sys.mbs
+        for sp, v in zip(self._sys.springs, q):
+            mbs.SetObjectParameter(sp, "offset", float(v))
+        self._targets = q
+
+    def advance(self, dt: float) -> None:
+        """Advance the simulation by ``dt`` seconds (continuing the same solver).
+
+        Raises
+        ------
+        SimulationDiverged
+            Solver failure, NaN, or a body faster than the settings' limits.
+        """
+        if not dt > 0.0:
+            raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
+        it = self._solver.it
+        t_end = it.currentTime + dt
+        it.endTime = round(t_end * 1e9) / 1e9
+        ok = self._solver.SolveSteps(self._sys.mbs, self._sim)
+        if not ok:
+            raise SimulationDiverged(
+                f"robot {self.morphology.name!r}: Exudyn solver failed at t = {self.time:.4f} s "
+                f"({self._solver.GetErrorString()}); try SolverSettings with a smaller "
+                "step_size or the 'default' contact preset",
+                self.time,
+                "solver",
+            )
+        self._check(where="advance")
+
+    def _check(self, where: str) -> None:
+        v = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates_t())
+        q = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates())
+        for bi, idx in enumerate(self._node_slices):
+            vel = v[idx : idx + 3]
+            ok = np.all(np.isfinite(q[idx : idx + 7])) and np.all(np.isfinite(v[idx : idx + 7]))
+            speed = float(np.linalg.norm(vel)) if ok else np.inf
+            if not ok or speed > self.settings.max_speed:
+                raise SimulationDiverged(
+                    f"robot {self.morphology.name!r} diverged in {where} at t = {self.time:.4f} s: "
+                    f"body {self._sys.body_names[bi]!r} has speed {speed:.3g} m/s "
+                    f"(limit {self.settings.max_speed} m/s)",
+                    self.time,
+                    self._sys.body_names[bi],
+                )
+            w = self._angular_velocity(bi)
+            if np.linalg.norm(w) > self.settings.max_angular_speed:
+                raise SimulationDiverged(
+                    f"robot {self.morphology.name!r} diverged at t = {self.time:.4f} s: body "
+                    f"{self._sys.body_names[bi]!r} spins at {np.linalg.norm(w):.3g} rad/s",
+                    self.time,
+                    self._sys.body_names[bi],
+                )
+
+    def _angular_velocity(self, bi: int) -> np.ndarray:
+        return np.asarray(
+            self._sys.mbs.GetNodeOutput(self._sys.body_nodes[bi], _OV.AngularVelocity)
+        )
+
+    # ------------------------------------------------------------------ sensors
+    def joint_positions(self) -> np.ndarray:
+        """Hinge angles, rad."""
+        mbs = self._sys.mbs
+        return np.array([mbs.GetObjectOutput(s, _OV.Rotation) for s in self._sys.springs])
+
+    def body_pose(self, bi: int) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation matrix and position (m) of body ``bi``'s frame."""
+        mbs = self._sys.mbs
+        nd = self._sys.body_nodes[bi]
+        rot = np.asarray(mbs.GetNodeOutput(nd, _OV.RotationMatrix)).reshape(3, 3)
+        return rot, np.asarray(mbs.GetNodeOutput(nd, _OV.Position))
+
+    def marker_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Orientation relative to the start and position (m) of the marker point."""
+        rot, pos = self.body_pose(self._sys.marker_body)
+        ref = self._sys.body_ref[self._sys.marker_body][:3, :3]
+        return rot @ ref.T, pos + rot @ self._sys.marker_local
+
+    def read_sensors(self) -> Sensors:
+        """Snapshot of all measurements (see :class:`Sensors`)."""
+        mbs = self._sys.mbs
+        q = self.joint_positions()
+        qd = np.array([mbs.GetObjectOutput(s, _OV.AngularVelocityLocal) for s in self._sys.springs])
+        tq = -np.array([mbs.GetObjectOutput(s, _OV.TorqueLocal) for s in self._sys.springs])
+        rel, pos = self.marker_pose()
+        yaw, pitch, roll = euler_angles_zyx(rel)
+        forces = np.array([mbs.GetObjectOutput(c, _OV.Force) for c in self._sys.contacts])
+        return Sensors(
+            time=self.time,
+            q=q,
+            qd=qd.reshape(-1),
+            q_target=self._targets.copy(),
+            torque=tq.reshape(-1),
+            marker_position=pos,
+            heading=yaw,
+            roll=roll,
+            pitch=pitch,
+            upright=bool(rel[2, 2] > 0.0),
+            contact_forces=forces.reshape(-1, 3),
+        )
+
+    def energy(self) -> tuple[float, float]:
+        """Kinetic and gravitational potential energy (z = 0 datum) of all bodies, J."""
+        mbs = self._sys.mbs
+        kin = pot = 0.0
+        for bi, obj in enumerate(self._sys.body_objects):
+            p = mbs.GetObjectParameter(obj, "physicsMass")
+            inertia = np.asarray(mbs.GetObjectParameter(obj, "physicsInertia"))
+            com = np.asarray(mbs.GetObjectParameter(obj, "physicsCenterOfMass"))
+            rot, pos = self.body_pose(bi)
+            nd = self._sys.body_nodes[bi]
+            v = np.asarray(mbs.GetNodeOutput(nd, _OV.Velocity))
+            w_loc = np.asarray(mbs.GetNodeOutput(nd, _OV.AngularVelocityLocal))
+            j = np.array(
+                [
+                    [inertia[0], inertia[5], inertia[4]],
+                    [inertia[5], inertia[1], inertia[3]],
+                    [inertia[4], inertia[3], inertia[2]],
+                ]
+            )
+            v_com = v + rot @ np.cross(w_loc, com)
+            kin += 0.5 * p * v_com @ v_com + 0.5 * w_loc @ (j - p * _skew2(com)) @ w_loc
+            pot += p * self.settings.gravity * float((pos + rot @ com)[2])
+        return float(kin), float(pot)
+
+    def max_penetration(self) -> float:
+        """Largest corner penetration into the ground, m (0 if none touches)."""
+        mbs = self._sys.mbs
+        gaps = [
+            float(np.ravel(mbs.GetObjectOutput(c, _OV.DisplacementLocal))[0])
+            for c in self._sys.contacts
+        ]
+        return float(max(0.0, -min(gaps)))
+
+
+def _skew2(c: np.ndarray) -> np.ndarray:
+    # parallel-axis term: m (|c|^2 I - c c^T); inertia about the reference point -> about the COM
+    return -(c @ c * np.eye(3) - np.outer(c, c))
+
+
+def build_robot(morph: Morphology, settings: SimSettings | None = None) -> RobotSim:
+    """Build the Exudyn model of ``morph`` (see :class:`RobotSim`).
+
+    Parameters
+    ----------
+    morph : Morphology
+        The robot, e.g. from :func:`multibody.load_morphology`.
+    settings : SimSettings, optional
+        Defaults: COF 0.8, the validated ``"default"`` contact, 5 ms generalized-alpha.
+
+    Returns
+    -------
+    RobotSim
+    """
+    return RobotSim(morph, settings)
