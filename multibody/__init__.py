@@ -10,12 +10,11 @@ from multibody.errors import MorphologyError, MultibodyError, SettingsError, Sim
 
 __all__ = [
     "CONTACT_PRESETS",
-    "FUTABA_S3003",
-    "YAMOR_SERVO",
     "Connection",
     "ContactSettings",
-    "MorphologyError",
+    "FUTABA_S3003",
     "Morphology",
+    "MorphologyError",
     "MultibodyError",
     "PartInstance",
     "PartType",
@@ -27,6 +26,7 @@ __all__ = [
     "SimSettings",
     "SimulationDiverged",
     "SolverSettings",
+    "YAMOR_SERVO",
     "build_robot",
     "builtin_morphologies",
     "load_morphology",

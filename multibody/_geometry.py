@@ -43,7 +43,7 @@ def inverse(t: np.ndarray) -> np.ndarray:
 
 
 def hinge_transform(origin: Vec, axis: Vec, angle: float) -> np.ndarray:
-    """Transform of a rotation by ``angle`` (rad) about the line through ``origin`` along ``axis``."""
+    """Transform of a rotation by ``angle`` (rad) about the line ``origin`` + s ``axis``."""
     r = rot_axis(axis, angle)
     o = np.asarray(origin, dtype=float)
     return homogeneous(r, o - r @ o)

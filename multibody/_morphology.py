@@ -244,7 +244,11 @@ class Morphology:
         check_loops : bool
             Verify that every loop-closing edge is consistent (raises MorphologyError).
         """
-        qd = dict(zip(self.module_names, np.zeros(len(self.module_names)) if q is None else q))
+        qd = dict(
+            zip(
+                self.module_names, np.zeros(len(self.module_names)) if q is None else q, strict=True
+            )
+        )
         adj = self._edges()
         root = self.segments[0]
         poses = {root: np.eye(4)}

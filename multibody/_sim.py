@@ -186,7 +186,7 @@ class RobotSim:
         """Servo set-points, rad, shape (n_joints,), clipped to each servo's range."""
         q = np.clip(self._check_q(q_ref, "q_ref"), self._q_lo, self._q_hi)
         mbs = self._sys.mbs
-        for sp, v in zip(self._sys.springs, q):
+        for sp, v in zip(self._sys.springs, q, strict=True):
             mbs.SetObjectParameter(sp, "offset", float(v))
         self._targets = q
 
