@@ -190,3 +190,50 @@ def fit_calibration(
         heteroscedasticity=hetero,
         source=source,
     )
+
+
+@dataclass(frozen=True, eq=False)
+class CalibrationResiduals:
+    """Residuals of a calibration on sweeps (see :func:`calibration_residuals`).
+
+    Attributes
+    ----------
+    angle_error_deg : ndarray
+        ``reading_to_angle(reading) - angle`` (deg).
+    reading_residual : ndarray
+        ``reading - angle_to_reading(angle)`` (counts), what the noise model describes.
+    """
+
+    angle_error_deg: np.ndarray
+    reading_residual: np.ndarray
+
+
+def calibration_residuals(data: SweepData, calibration: Calibration) -> CalibrationResiduals:
+    """Angle errors and reading residuals of ``calibration`` on ``data``.
+
+    Parameters
+    ----------
+    data : SweepData
+        Sweeps (every servo must be covered by the calibration).
+    calibration : Calibration
+        The calibration.
+
+    Returns
+    -------
+    CalibrationResiduals
+        Per-sample residuals.
+    """
+    hysteresis = any(m.hysteresis_deg != 0.0 for m in calibration.maps.values())
+    err = np.empty(len(data))
+    res = np.empty(len(data))
+    for servo in data.servos:
+        member = data.servo == servo
+        direction = data.direction[member] if hysteresis else None
+        err[member] = (
+            calibration.reading_to_angle(data.reading[member], servo, direction)
+            - data.angle_deg[member]
+        )
+        res[member] = data.reading[member] - calibration.angle_to_reading(
+            data.angle_deg[member], servo, direction
+        )
+    return CalibrationResiduals(err, res)

@@ -212,3 +212,34 @@ def breusch_pagan_test(
     lm = x.size * r2
     p = float(stats.chi2.sf(lm, degree))
     return HeteroscedasticityTest(lm, p, degree, alpha, p < alpha)
+
+
+def residual_sd_by_position(
+    x: ArrayLike, residuals: ArrayLike, *, width: float = 1.0
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """Empirical residual SD in position bins (the thesis's Fig. 5.6).
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Position of each residual (deg).
+    residuals : array_like, shape (n,)
+        Residuals (counts).
+    width : float
+        Bin width (unit of ``x``); bins with fewer than 3 samples are dropped.
+
+    Returns
+    -------
+    centers, sd, counts : ndarray
+        Bin centres, RMS residual about 0 per bin, and sample counts.
+    """
+    x = np.asarray(x, dtype=float)
+    r = np.asarray(residuals, dtype=float)
+    if width <= 0:
+        raise FitError(f"bin width must be > 0, got {width}")
+    index = np.floor((x - x.min()) / width).astype(int)
+    counts = np.bincount(index)
+    sums = np.bincount(index, weights=r**2)
+    keep = counts >= 3
+    centers = x.min() + width * (np.arange(counts.size) + 0.5)
+    return centers[keep], np.sqrt(sums[keep] / counts[keep]), counts[keep]

@@ -9,9 +9,61 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize, signal
 
-from identification._kalman import run_filter
+from identification._kalman import default_initial_state
 from identification._process_models import ProcessModel
 from identification.errors import FitError
+
+
+def innovation_log_likelihood(
+    model: ProcessModel,
+    z: ArrayLike,
+    r: float | Callable[[float], float],
+) -> float:
+    """Innovation log-likelihood of a filter run, lean loop for tuning.
+
+    Same recursion, prior and Joseph-form update as :func:`run_filter` (tested to agree with
+    its filterpy-based ``log_likelihood``), without storing the history.
+
+    Parameters
+    ----------
+    model : ProcessModel
+        Process model.
+    z : array_like, shape (N,)
+        Measured positions (deg); NaN = missing.
+    r : float or callable
+        Measurement variance (deg^2) or ``r(position_deg)``.
+
+    Returns
+    -------
+    float
+        ``sum_k -0.5 (log(2 pi S_k) + y_k^2 / S_k)``.
+    """
+    z = np.asarray(z, dtype=float).ravel()
+    var = r if callable(r) else (lambda p: float(r))
+    f, q, c0 = model.F, model.Q, float(model.equilibrium[0])
+    finite = z[np.isfinite(z)]
+    x, p = default_initial_state(model, z, float(var(finite[0] if finite.size else 0.0)))
+    x = x - model.equilibrium
+    eye = np.eye(model.dim_x)
+    total = 0.0
+    for k in range(z.size):
+        if k:
+            # x = F x ;  P = F P F' + Q
+            x = f @ x
+            p = f @ p @ f.T + q
+        if not np.isfinite(z[k]):
+            continue
+        rk = float(var(x[0] + c0))
+        s = p[0, 0] + rk
+        y = z[k] - c0 - x[0]
+        gain = p[:, 0] / s
+        x = x + gain * y
+        # P = (I - K H) P (I - K H)' + K R K'
+        ikh = eye.copy()
+        ikh[:, 0] -= gain
+        p = ikh @ p @ ikh.T + np.outer(gain, gain) * rk
+        total += -0.5 * (np.log(2.0 * np.pi * s) + y * y / s)
+    return float(total)
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,31 +134,35 @@ def tune_noise(
 
     def r_of(scale: float):
         if callable(r_base):
-            return lambda p: scale * np.asarray(r_base(p))
+            return lambda p: scale * float(np.asarray(r_base(p)))
         return scale * float(r_base)
 
     def cost(theta: NDArray) -> float:
+        theta = np.clip(theta, *bounds_log10)
         qc = 10.0 ** theta[0]
         scale = 10.0 ** theta[1] if tune_r else 1.0
-        result = run_filter(model.with_noise(qc), z, r_of(scale))
-        return -result.log_likelihood
+        return -innovation_log_likelihood(model.with_noise(qc), z, r_of(scale))
 
     q_start = np.log10(model.qc) if model.qc > 0 else 0.0
     start = np.array([q_start, 0.0]) if tune_r else np.array([q_start])
-    bounds = [bounds_log10] * start.size
-    trials = []
-    for shift in (0.0, 2.0, -2.0):  # a few starts: the likelihood can be flat in log qc
-        begin = start.copy()
-        begin[0] += shift
-        trials.append(
-            optimize.minimize(cost, np.clip(begin, *bounds_log10), method="L-BFGS-B", bounds=bounds)
-        )
-    best = min(trials, key=lambda trial: trial.fun)
+    # Nelder-Mead in log10 space: derivative-free, ~1 % precision on the factors
+    best = optimize.minimize(
+        cost,
+        np.clip(start, *bounds_log10),
+        method="Nelder-Mead",
+        options={"xatol": 5e-3, "fatol": 1e-3, "initial_simplex": _simplex(start)},
+    )
+    best.x = np.clip(best.x, *bounds_log10)
     qc = float(10.0 ** best.x[0])
     scale = float(10.0 ** best.x[1]) if tune_r else 1.0
     return TuningResult(
         model.with_noise(qc), qc, scale, -float(best.fun), bool(best.success), str(best.message)
     )
+
+
+def _simplex(start: NDArray) -> NDArray:
+    """Initial simplex with 1-decade steps, so a poor start still finds the right decade."""
+    return np.vstack([start] + [start + np.eye(start.size)[i] for i in range(start.size)])
 
 
 def dominant_frequency(time_s: ArrayLike, z: ArrayLike) -> float:

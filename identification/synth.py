@@ -1,0 +1,63 @@
+"""Command line: write synthetic calibration sweeps (and a sinusoidal trace) to try the tools.
+
+Usage::
+
+    python -m identification.synth -o sweeps.csv [--trace trace.csv] [--seed 0]
+        [--servos 6] [--sweeps 3] [--amplitude 40] [--offset 90] [--frequency 0.5]
+        [--duration 10] [--dt 0.02]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from identification._sweeps import write_sweeps_csv
+from identification._synth import SineMotion, SynthSweepConfig, synthesize_sweeps, synthesize_trace
+from identification._trace import write_trace_csv
+from identification.errors import IdentificationError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the synth command."""
+    parser = argparse.ArgumentParser(
+        prog="python -m identification.synth", description=__doc__.splitlines()[0]
+    )
+    parser.add_argument("-o", "--output", type=Path, default=Path("sweeps.csv"))
+    parser.add_argument("--trace", type=Path, default=None, help="also write a trace CSV")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--servos", type=int, default=6)
+    parser.add_argument("--sweeps", type=int, default=3, help="round trips per servo")
+    parser.add_argument("--amplitude", type=float, default=40.0, help="trace amplitude (deg)")
+    parser.add_argument("--offset", type=float, default=90.0, help="trace offset (deg)")
+    parser.add_argument("--frequency", type=float, default=0.5, help="trace frequency (Hz)")
+    parser.add_argument("--duration", type=float, default=10.0, help="trace length (s)")
+    parser.add_argument("--dt", type=float, default=0.02, help="trace sample period (s)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command; returns the exit status (0 ok, 2 on bad input)."""
+    args = build_parser().parse_args(argv)
+    try:
+        config = SynthSweepConfig(servos=args.servos, sweeps_per_servo=args.sweeps)
+        data = synthesize_sweeps(config, seed=args.seed)
+        write_sweeps_csv(data, args.output)
+        print(f"wrote {args.output} ({len(data)} samples, {args.servos} servos)")
+        if args.trace is not None:
+            motion = SineMotion(args.amplitude, args.frequency, 0.0, args.offset)
+            trace = synthesize_trace(
+                motion, config, duration_s=args.duration, dt_s=args.dt, seed=args.seed + 1
+            )
+            write_trace_csv(trace, args.trace)
+            print(f"wrote {args.trace} ({len(trace)} samples)")
+    except IdentificationError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
