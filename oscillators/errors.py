@@ -7,6 +7,7 @@ all of them; messages name the offending value and say what to change.
 from __future__ import annotations
 
 __all__ = [
+    "AnalysisError",
     "CompilationError",
     "CompilerNotFoundError",
     "LoopConsistencyError",
@@ -38,3 +39,7 @@ class CompilerNotFoundError(OscillatorError, RuntimeError):
 
 class CompilationError(OscillatorError, RuntimeError):
     """The C compiler failed on CasADi's generated code."""
+
+
+class AnalysisError(OscillatorError, ValueError):
+    """A trajectory cannot be analysed as asked (too short, not oscillating, ...)."""

@@ -29,6 +29,7 @@ __all__ = [
     "CouplingGraph",
     "chain",
     "from_connection_graph",
+    "phase_offsets",
     "resolve_biases",
     "ring",
     "star",
@@ -203,27 +204,9 @@ def resolve_biases(graph: CouplingGraph, fill: bool = False) -> CouplingGraph:
         Inconsistent loops (with ``fill=False``), or a ``None`` bias on a coupling that
         closes no loop (nothing determines it).
     """
-    n = graph.n
-    parent = list(range(n))
-
-    def find(a: int) -> int:
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
     # Tree edges first among known biases (in order), then unknown ones.
     order = sorted(range(len(graph.couplings)), key=lambda k: graph.couplings[k].bias is None)
-    tree: list[int] = []
-    closing: list[int] = []
-    for k in order:
-        c = graph.couplings[k]
-        a, b = find(graph.index(c.i)), find(graph.index(c.j))
-        if a == b:
-            closing.append(k)
-        else:
-            parent[a] = b
-            tree.append(k)
+    tree, closing = _spanning_forest(graph, order)
     for k in tree:
         if graph.couplings[k].bias is None:
             c = graph.couplings[k]
@@ -254,6 +237,40 @@ def resolve_biases(graph: CouplingGraph, fill: bool = False) -> CouplingGraph:
             f"{len(errors)} inconsistent loop(s) of phase biases:\n  " + "\n  ".join(errors)
         )
     return graph.with_biases(biases)
+
+
+def _spanning_forest(graph: CouplingGraph, order: Sequence[int]) -> tuple[list[int], list[int]]:
+    """Split couplings (visited in ``order``) into spanning-forest and loop-closing ones."""
+    parent = list(range(graph.n))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    tree: list[int] = []
+    closing: list[int] = []
+    for k in order:
+        c = graph.couplings[k]
+        a, b = find(graph.index(c.i)), find(graph.index(c.j))
+        if a == b:
+            closing.append(k)
+        else:
+            parent[a] = b
+            tree.append(k)
+    return tree, closing
+
+
+def phase_offsets(graph: CouplingGraph) -> list[float]:
+    """Desired phase of every node relative to the first node of its component (rad).
+
+    In the locked state ``phi_i = psi_i + phi_0`` (per connected component). The graph's
+    biases must be set and loop consistent (see :func:`resolve_biases`).
+    """
+    g = resolve_biases(graph)
+    tree, _ = _spanning_forest(g, range(len(g.couplings)))
+    return _potentials(g, tree)[0]
 
 
 def _potentials(graph: CouplingGraph, tree: list[int]) -> tuple[list[float], list[int]]:
