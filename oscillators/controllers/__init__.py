@@ -1,0 +1,1 @@
+"""The controller family behind one interface (work in progress; see docs/controllers.md)."""

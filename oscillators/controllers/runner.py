@@ -1,0 +1,120 @@
+"""The stateful runner a co-simulation master calls every control step."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ..compile import BufferedCall
+from .errors import ControllerParameterError
+from .servo import ServoLimits
+
+__all__ = ["ControllerInstance"]
+
+_TICK = 1e-9  # s; time is kept as an integer number of nanoseconds (never accumulated float)
+
+
+class ControllerInstance:
+    """A running controller: ``step(dt, measured) -> set-points`` through pre-bound buffers.
+
+    Made by :meth:`Controller.make_instance`. Time is counted in integer nanoseconds, so
+    10 ms steps never accumulate rounding. Parameters may be changed while running
+    (:meth:`set_parameters`); the state carries over.
+
+    Parameters
+    ----------
+    controller
+        The controller description.
+    params
+        Flat vector, mapping or ``None`` (defaults).
+    limits
+        Servo-safe output settings.
+    position
+        Actuator positions at ``t = 0`` (rad); 0 when ``None``.
+    """
+
+    def __init__(
+        self,
+        controller,
+        params: Sequence[float] | np.ndarray | Mapping[str, float] | None,
+        limits: ServoLimits,
+        position: Sequence[float] | None = None,
+    ) -> None:
+        self.controller = controller
+        self.limits = limits
+        n = controller.n_modules
+        self._call = BufferedCall(controller.compiled_step)
+        self._z, self._q, self._t, self._dt, self._y, self._lim = self._call.inputs
+        self._z_next, self._u = self._call.outputs
+        self._lim[:] = limits.vector(n)
+        self._ticks = 0
+        self.set_parameters(params)
+        pos = None if position is None else np.asarray(position, dtype=float)
+        self._z[:] = controller.initial_z(self._q, pos)
+        self._y[:] = self._z[controller.n_state :]
+        self.n_steps = 0
+
+    def set_parameters(
+        self, params: Sequence[float] | np.ndarray | Mapping[str, float] | None
+    ) -> None:
+        """Replace the parameters (validated); the controller state is kept."""
+        c = self.controller
+        if params is None:
+            p = c.layout.defaults()
+        elif isinstance(params, Mapping):
+            p = c.layout.to_vector(params)
+        else:
+            p = c.layout.validate(params)
+        self.params = p
+        self._q[:] = c.prepare(p)
+
+    @property
+    def time(self) -> float:
+        """Controller time (s)."""
+        return self._ticks * _TICK
+
+    @property
+    def state(self) -> np.ndarray:
+        """Copy of the controller state ``[x, u_prev]``."""
+        return self._z.copy()
+
+    @property
+    def command(self) -> np.ndarray:
+        """Copy of the last safe set-points (rad)."""
+        return self._z[self.controller.n_state :].copy()
+
+    def step(self, dt: float, measured: Sequence[float] | np.ndarray | None = None) -> np.ndarray:
+        """Advance one control step and return the new safe set-points (rad).
+
+        Parameters
+        ----------
+        dt
+            Step length (s), > 0.
+        measured
+            Actuator positions measured now (rad), one per module; needed by closed-loop
+            controllers, ignored by open-loop ones (``None`` reuses the last value).
+
+        Returns
+        -------
+        numpy.ndarray
+            A view of the output buffer; copy it if you keep it past the next step.
+        """
+        if not dt > 0:
+            raise ControllerParameterError(f"step dt must be > 0 s, got {dt}")
+        if measured is not None:
+            self._y[:] = measured
+        self._t[0] = self._ticks * _TICK
+        self._dt[0] = dt
+        self._call()
+        np.copyto(self._z, self._z_next)
+        self._ticks += round(dt / _TICK)
+        self.n_steps += 1
+        return self._u
+
+    def run_open_loop(self, n_steps: int, dt: float = 0.01) -> np.ndarray:
+        """Convenience: ``n_steps`` steps without measurements; set-points ``(n_steps, N)``."""
+        out = np.empty((n_steps, self.controller.n_modules))
+        for k in range(n_steps):
+            out[k] = self.step(dt)
+        return out
