@@ -37,7 +37,7 @@ def plot_calibration(data: SweepData, calibration: Calibration, path: str | Path
     for servo in data.servos:
         sel = data.servo == servo
         ax_fit.plot(data.reading[sel], data.angle_deg[sel], ".", ms=2, alpha=0.4, label=servo)
-    for key, mapping in calibration.maps.items():
+    for mapping in calibration.maps.values():
         grid = np.linspace(mapping.reading_min, mapping.reading_max, 400)
         ax_fit.plot(grid, mapping.reading_to_angle(grid), "k-", lw=1.2)
     ax_fit.set(

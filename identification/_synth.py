@@ -66,7 +66,7 @@ class SynthSweepConfig:
     sd_at_min: float = 1.96
     sd_at_max: float = 5.09
     end_zone_deg: float = 10.0
-    end_zone_extra_sd: float = 3.0
+    end_zone_extra_sd: float = 2.0
     quantize: bool = True
     sample_period_s: float = 0.02
 
