@@ -69,7 +69,7 @@ def test_binned_sd(rng):
 def test_noise_model_dict_round_trip_and_validation():
     noise = PotentiometerNoise((2.0, 0.01, 1e-5), variable="reading", sd_floor=0.5)
     assert PotentiometerNoise.from_dict(noise.to_dict()) == noise
-    assert noise.sd(-150.0) == 0.5  # 2 - 1.5 + 0.225 < floor: the floor keeps sd positive
+    assert noise.sd(-200.0) == 0.5  # polynomial 0.4 < floor: the floor keeps sd positive
     assert isinstance(noise.sd(3.0), float) and noise.sd(np.ones(3)).shape == (3,)
     with pytest.raises(ModelError):
         PotentiometerNoise(())
