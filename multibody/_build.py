@@ -17,6 +17,7 @@ from exudyn.utilities import InertiaCuboid, InertiaCylinder, RigidBodyInertia  #
 from multibody._morphology import Morphology, Segment  # noqa: E402
 from multibody._parts import Block, ServoSpec  # noqa: E402
 from multibody._settings import ContactSettings, SimSettings  # noqa: E402
+from multibody.errors import SettingsError  # noqa: E402
 
 esym = exu.symbolic
 
@@ -88,6 +89,8 @@ def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.n
     only add contact events); ``"all"``: every vertex.
     """
     pts = _contact_points(b, cs.sphere_radius, cs.corners)
+    if cs.corners == "none":
+        return pts[:0]
     if cs.corners == "all":
         return pts
     world_z = (pts @ pose[:3, :3].T + pose[:3, 3])[:, 2]
@@ -234,6 +237,17 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         )
         springs.append(sp)
         servos.append(servo)
+    for name in settings.fixed_parts:
+        if name not in {p.name for p in morph.parts}:
+            raise SettingsError(f"SimSettings.fixed_parts: unknown part {name!r} in {morph.name!r}")
+        bi = seg_body[(name, "a")]
+        mbs.CreateGenericJoint(
+            bodyNumbers=[ground, objs[bi]],
+            position=list(refs[bi][:3, 3]),
+            constrainedAxes=[1, 1, 1, 1, 1, 1],
+            useGlobalFrame=True,
+            show=False,
+        )
     marker_seg = (morph.marker_part, "a")
     mpt = morph.part(morph.marker_part).part_type
     c_local = np.mean([np.asarray(b.center) for b in mpt.blocks["a"]], axis=0)

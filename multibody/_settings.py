@@ -25,13 +25,14 @@ class ContactSettings:
     ground_radius : float
         Radius of the ground sphere, m (1e4 m: 12.5 um drop at 0.5 m from the origin).
     corners : str
-        ``"bottom"``: the 4 corners of each block that face the ground at zero joint angles
-        (enough for crawling); ``"all"``: every block vertex (robots that roll or flip).
+        ``"bottom"``: the corners of each block that face the ground at zero joint angles,
+        without a module's inner corners on its hinge plane (enough for crawling); ``"all"``:
+        every block vertex (robots that roll or flip); ``"none"``: no ground contact (rigs).
     """
 
     stiffness: float = 1.0e4
     damping: float = 10.0
-    friction_regularization: float = 1.0e-2
+    friction_regularization: float = 2.0e-2
     sphere_radius: float = 2.0e-3
     ground_radius: float = 1.0e4
     corners: str = "bottom"
@@ -40,7 +41,7 @@ class ContactSettings:
 #: Validated default contact (see the reference test) and a softer, faster one for sweeps.
 CONTACT_PRESETS: dict[str, ContactSettings] = {
     "default": ContactSettings(),
-    "sweep": ContactSettings(stiffness=1.0e3, damping=3.0, friction_regularization=2.0e-2),
+    "sweep": ContactSettings(stiffness=1.0e3, damping=3.0, friction_regularization=3.0e-2),
 }
 
 
@@ -74,7 +75,7 @@ class SolverSettings:
         Use the EigenDense linear solver (fast for these small systems).
     """
 
-    step_size: float = 5.0e-3
+    step_size: float = 2.0e-3
     spectral_radius: float = 0.8
     relative_tolerance: float = 3.0e-3
     absolute_tolerance: float = 1.0e-10
@@ -105,6 +106,8 @@ class SimSettings:
         A body faster than this is reported as diverged, m/s.
     max_angular_speed : float
         A body spinning faster than this is reported as diverged, rad/s.
+    fixed_parts : tuple of str
+        Parts whose segment ``a`` is clamped to the ground (test rigs, pendulum checks).
     """
 
     cof: float = 0.8
@@ -113,6 +116,7 @@ class SimSettings:
     gravity: float = 9.81
     max_speed: float = 20.0
     max_angular_speed: float = 500.0
+    fixed_parts: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.cof) and self.cof >= 0.0):
@@ -121,6 +125,11 @@ class SimSettings:
             raise SettingsError(
                 f"SimSettings.contact: unknown preset {self.contact!r}; "
                 f"use one of {sorted(CONTACT_PRESETS)} or a ContactSettings"
+            )
+        if self.contact_settings.corners not in {"bottom", "all", "none"}:
+            raise SettingsError(
+                f"ContactSettings.corners must be 'bottom', 'all' or 'none', "
+                f"got {self.contact_settings.corners!r}"
             )
         if not self.solver.step_size > 0:
             raise SettingsError(

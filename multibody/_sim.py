@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from multibody._build import BuiltSystem, build_system, exu
@@ -104,16 +106,19 @@ class RobotSim:
         return s
 
     # ------------------------------------------------------------------ stepping API
-    def reset(self, q0: np.ndarray | None = None) -> None:
+    def reset(self, q0: np.ndarray | None = None, height: float = 0.0) -> None:
         """Put the robot back on the ground at joint angles ``q0`` (rad), at rest, time 0.
 
         The system is not rebuilt; the solver is re-initialised once. Set-points are set to
-        ``q0`` (clipped). Robots with closed kinematic loops accept only zero angles.
+        ``q0`` (clipped). Robots with closed kinematic loops accept only zero angles. With
+        ``fixed_parts`` the first body stays where it was built (no drop onto the ground).
 
         Parameters
         ----------
         q0 : ndarray, optional
             Joint angles, rad, shape (n_joints,); zeros by default.
+        height : float
+            Extra height of the lowest contact point above the ground, m (drop tests).
         """
         q = np.zeros(self.n_joints) if q0 is None else self._check_q(q0, "q0")
         q = np.clip(q, self._q_lo, self._q_hi)
@@ -124,6 +129,8 @@ class RobotSim:
                 "only q0 = 0 is supported"
             )
         coords = self._coordinates_for(q)
+        if height:
+            coords[self._z_indices()] += float(height)
         mbs.systemData.SetODE2Coordinates(coordinates=coords.tolist(), configuration=_CFG.Initial)
         zeros = [0.0] * len(coords)
         mbs.systemData.SetODE2Coordinates_t(coordinates=zeros, configuration=_CFG.Initial)
@@ -152,7 +159,8 @@ class RobotSim:
             ref = self._ref_coords[idx : idx + 7]
             coords[idx : idx + 3] = t[:3, 3] - ref[:3]
             coords[idx + 3 : idx + 7] = _ep_from_matrix(t[:3, :3]) - ref[3:7]
-        coords[self._z_indices()] += self._lift(q, shift, poses)
+        if not self.settings.fixed_parts:
+            coords[self._z_indices()] += self._lift(q, shift, poses)
         return coords
 
     def _z_indices(self) -> list[int]:
@@ -161,7 +169,7 @@ class RobotSim:
     def _lift(self, q, shift, poses) -> float:
         from multibody._build import _contact_points
 
-        cs = self.settings.contact_settings
+        cs = replace(self.settings.contact_settings, corners="all")
         lowest = np.inf
         for p in self.morphology.parts:
             for seg, blocks in p.part_type.blocks.items():
