@@ -6,7 +6,15 @@ over :class:`LinkSettings`-configured links with communication period, delay, ji
 and outages, and the paper's between-message policies (zero, hold, extrapolate).
 """
 
-from .adapters import FunctionComponent, Mux, ServoLagPlant
+from .adapters import (
+    CpgModule,
+    DistributedCpg,
+    FunctionComponent,
+    Mux,
+    RobotPlant,
+    ServoLagPlant,
+    distributed_cpg,
+)
 from .component import Component, check_component
 from .durations import ACCEPTED_FORMS, parse_duration, to_ticks
 from .errors import (
@@ -30,8 +38,10 @@ __all__ = [
     "Component",
     "ComponentContractError",
     "Connection",
+    "CpgModule",
     "CosimError",
     "CosimResult",
+    "DistributedCpg",
     "DurationError",
     "FmuError",
     "FunctionComponent",
@@ -44,10 +54,12 @@ __all__ = [
     "Master",
     "Mux",
     "Port",
+    "RobotPlant",
     "ScenarioError",
     "ServoLagPlant",
     "StateNotSupportedError",
     "check_component",
+    "distributed_cpg",
     "parse_duration",
     "to_ticks",
 ]

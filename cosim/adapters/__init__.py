@@ -1,5 +1,16 @@
 """Adapters turning controllers, plants, FMUs and Python callables into components."""
 
+from .cpg import CpgModule, DistributedCpg, distributed_cpg, module_step_function
+from .plant import RobotPlant
 from .python import FunctionComponent, Mux, ServoLagPlant
 
-__all__ = ["FunctionComponent", "Mux", "ServoLagPlant"]
+__all__ = [
+    "CpgModule",
+    "DistributedCpg",
+    "FunctionComponent",
+    "Mux",
+    "RobotPlant",
+    "ServoLagPlant",
+    "distributed_cpg",
+    "module_step_function",
+]
