@@ -122,7 +122,11 @@ def nees_test(
     alpha: float = 0.05,
     burn_in: int = 0,
 ) -> ConsistencyTest:
-    """Test the NEES of a filter run against the truth (simulations only).
+    """Test the NEES of estimates against the truth (simulations only).
+
+    The chi-square band assumes independent samples. Estimation errors of consecutive steps of
+    one run are strongly autocorrelated, so pass one step (e.g. the last) of each of many
+    independent Monte Carlo runs; a time average of one run makes the band too narrow.
 
     Parameters
     ----------

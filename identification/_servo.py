@@ -130,6 +130,15 @@ class ServoFit:
     message: str
 
 
+def _peak_speed(responses: Sequence[ServoResponse]) -> float:
+    """Robust peak speed of the measured responses (98th percentile of a smoothed slope)."""
+    speeds = []
+    for r in responses:
+        smooth = np.convolve(r.position, np.ones(5) / 5.0, mode="valid")
+        speeds.append(np.abs(np.diff(smooth)) / float(r.time_s[1] - r.time_s[0]))
+    return float(np.percentile(np.concatenate(speeds), 98.0)) or 1.0
+
+
 def fit_servo_model(
     responses: Sequence[ServoResponse],
     initial: ServoModel | None = None,
@@ -155,8 +164,8 @@ def fit_servo_model(
     if not responses:
         raise FitError("fit_servo_model needs at least one response")
     initial = initial or ServoModel()
-    substeps = [
-        max(1, int(np.ceil(4 * initial.wn * float(r.time_s[1] - r.time_s[0]) / 0.02)))
+    substeps = [  # fixed per response so the cost is smooth in the parameters
+        max(1, int(np.ceil(8 * initial.wn * float(r.time_s[1] - r.time_s[0]) / 0.02)))
         for r in responses
     ]
 
@@ -172,8 +181,17 @@ def fit_servo_model(
         ]
         return np.concatenate(parts)
 
-    start = np.log([initial.wn, initial.zeta, initial.rate_limit])[: 3 if fit_rate_limit else 2]
-    result = optimize.least_squares(residual, start, x_scale=1.0, diff_step=1e-4)
+    rate = initial.rate_limit
+    if fit_rate_limit:
+        # a limit above the fastest observed speed has zero gradient: start just below it
+        rate = min(rate, 0.95 * _peak_speed(responses))
+    best = None
+    for wn in (initial.wn, 2.0 * initial.wn, 0.5 * initial.wn):  # a few starts in wn
+        start = np.log([wn, initial.zeta, rate])[: 3 if fit_rate_limit else 2]
+        trial = optimize.least_squares(residual, start, diff_step=1e-4)
+        if best is None or trial.cost < best.cost:
+            best = trial
+    result = best
     model = model_of(result.x)
     rmse = float(np.sqrt(np.mean(result.fun**2)))
     return ServoFit(model, rmse, bool(result.success), str(result.message))

@@ -1,0 +1,76 @@
+import control
+import numpy as np
+import pytest
+
+from identification import (
+    ModelError,
+    ServoModel,
+    ServoResponse,
+    analyse_cpg_amplitude,
+    cpg_amplitude_step,
+    cpg_amplitude_system,
+    cpg_settling_time,
+    fit_servo_model,
+)
+
+T = np.arange(0.0, 1.5, 0.005)
+
+
+def responses(model, rng, noise=0.3):
+    step = np.where(T > 0.1, 60.0, 0.0)
+    sine = 30.0 * np.sin(2 * np.pi * 1.5 * T)
+    return [
+        ServoResponse(T, u, model.simulate(T, u) + rng.normal(0, noise, T.size))
+        for u in (step, sine)
+    ]
+
+
+def test_fit_recovers_rate_limited_second_order(rng):
+    truth = ServoModel(wn=30.0, zeta=0.7, rate_limit=200.0)
+    fit = fit_servo_model(responses(truth, rng), ServoModel(15.0, 1.2, 500.0))
+    assert fit.success
+    assert fit.model.wn == pytest.approx(30.0, rel=0.03)
+    assert fit.model.zeta == pytest.approx(0.7, rel=0.05)
+    assert fit.model.rate_limit == pytest.approx(200.0, rel=0.03)
+    assert fit.rmse_deg == pytest.approx(0.3, rel=0.1)
+
+
+def test_rate_limit_shows_in_the_step():
+    slow = ServoModel(40.0, 0.9, 100.0).simulate(T, np.where(T > 0.0, 60.0, 0.0))
+    assert np.max(np.diff(slow) / 0.005) <= 100.0 + 1e-9
+
+
+def test_linear_part_matches_python_control():
+    model = ServoModel(wn=20.0, zeta=0.5, rate_limit=1e9)
+    t = np.arange(0.0, 1.0, 0.001)
+    u = np.where(t > 0.0, 1.0, 0.0)
+    ours = model.simulate(t, u, substeps=20)
+    ref = control.forced_response(model.to_control(), T=t, U=np.ones_like(t)).outputs
+    # zero-order hold of our simulation delays the input by at most one sample
+    np.testing.assert_allclose(ours[1:], ref[:-1], atol=5e-3)
+
+
+def test_cpg_amplitude_dynamics_against_closed_form():
+    a = 20.0
+    sys = cpg_amplitude_system(a)
+    np.testing.assert_allclose(control.poles(sys), [-a / 2, -a / 2], atol=1e-6)
+    t = np.linspace(0.0, 1.0, 501)
+    response = control.step_response(sys, T=t)
+    np.testing.assert_allclose(response.outputs, cpg_amplitude_step(a, t), atol=1e-9)
+    report = analyse_cpg_amplitude(a)
+    assert report.dc_gain == pytest.approx(1.0)
+    assert report.overshoot_pct == pytest.approx(0.0, abs=1e-9)
+    assert report.settling_time_s == pytest.approx(report.settling_time_analytic_s, abs=1e-3)
+    # (1 + x) e^-x = 0.02 at x = 5.8339: t = 2 x / a
+    assert cpg_settling_time(a) == pytest.approx(2 * 5.833922 / a, rel=1e-6)
+    # |G(j w)| = 1 / (1 + (2 w / a)^2); python-control takes -3 dB as 10^(-3/20)
+    assert report.bandwidth_rad_s == pytest.approx(a / 2 * np.sqrt(10**0.15 - 1), rel=1e-4)
+
+
+def test_validation():
+    with pytest.raises(ModelError):
+        ServoModel(wn=-1.0)
+    with pytest.raises(ModelError):
+        cpg_amplitude_system(0.0)
+    with pytest.raises(ModelError):
+        ServoModel().simulate([0.0], [1.0])
