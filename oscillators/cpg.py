@@ -141,11 +141,17 @@ class CpgNetwork:
         return f.expand() if self.flat else f
 
     def output_function(self) -> ca.Function:
-        """``theta = x + r cos(phi)`` for every oscillator (rad), from the state."""
+        """``theta = x + r cos(phi)`` for every oscillator (rad), from the state.
+
+        Flat SX for small networks, one oscillator mapped over the network for large ones.
+        """
         n = self.layout.n
-        x = ca.SX.sym("x", 5 * n)
-        theta = x[3::5] + x[1::5] * ca.cos(x[0::5])
-        return ca.Function("cpg_theta", [x], [theta], ["x"], ["theta"])
+        s = ca.SX.sym("s", 5)
+        one = ca.Function("cpg_theta1", [s], [s[3] + s[1] * ca.cos(s[0])])
+        x = ca.MX.sym("x", 5 * n)
+        theta = one.map(n, "serial")(ca.reshape(x, 5, n)).T if n > 1 else one(x)
+        f = ca.Function("cpg_theta", [x], [theta], ["x"], ["theta"])
+        return f.expand() if self.flat else f
 
     def simulator(
         self,

@@ -31,6 +31,7 @@ from .phase import (
     phases_from_states,
     wrap,
 )
+from .plots import plot_cpg_run
 from .steady import SteadyState, estimate_period, steady_state
 
 __all__ = [
@@ -56,6 +57,7 @@ __all__ = [
     "phases_from_events",
     "phases_from_hilbert",
     "phases_from_states",
+    "plot_cpg_run",
     "steady_state",
     "wrap",
 ]

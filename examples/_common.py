@@ -1,0 +1,65 @@
+"""Shared output helpers of the numbered examples: atomic JSON/PNG/CSV files in one folder."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+
+def _atomic(path: Path, write: Callable[[str], None]) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def _plain(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.generic):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+def save_json(path: Path, data: dict) -> Path:
+    """Write ``data`` as indented JSON, atomically."""
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w") as fh:
+            json.dump(data, fh, indent=2, default=_plain)
+
+    return _atomic(Path(path), write)
+
+
+def save_figure(fig, path: Path) -> Path:
+    """Save a matplotlib figure as PNG, atomically, and close it."""
+    import matplotlib.pyplot as plt
+
+    _atomic(Path(path), lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    plt.close(fig)
+    return Path(path)
+
+
+def cli(run: Callable[..., dict], description: str) -> None:
+    """Standard command line of an example: ``--out DIR`` and ``--short``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--out", type=Path, default=Path("out") / run.__module__)
+    ap.add_argument("--short", action="store_true", help="short run (used by the tests)")
+    args = ap.parse_args()
+    summary = run(args.out, short=args.short)
+    print(json.dumps(summary, indent=2, default=_plain))
