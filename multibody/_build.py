@@ -107,18 +107,23 @@ def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.n
 
 
 def _servo_function(servo: ServoSpec):
-    """Servo torque law for the torsional spring-damper's symbolic user function."""
+    """Servo torque law for the torsional spring-damper's symbolic user function.
+
+    A DC motor driven by a saturated PD command: ``v = clip(-(k e_db + d w) / tau, -1, 1)``,
+    ``T = clip(tau (v - w / w_nl), -tau, tau)``; back-EMF makes ``w_nl`` the top speed and the
+    current limit bounds the torque by the stall torque ``tau``.
+    """
     tau, wnl, db = servo.max_torque, servo.no_load_speed, servo.dead_band
+    inv_tau = 1.0 / tau if tau > 0 else 0.0
 
     def spring_torque(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
         e = rotation - offset
         # dead band: e_db = sign(e) max(|e| - db, 0)
         e_db = esym.sign(e) * esym.max(esym.abs(e) - db, 0.0)
-        # PD drive torque u = -(k e_db + d w); torque-speed curve limits driving torque
-        u = -(stiffness * e_db + damping * angularVelocity)
-        hi = tau * esym.min(esym.max(1.0 - angularVelocity / wnl, 0.0), 1.0)
-        lo = -tau * esym.min(esym.max(1.0 + angularVelocity / wnl, 0.0), 1.0)
-        u = esym.min(esym.max(u, lo), hi)
+        # normalised PD command v in [-1, 1]
+        v = esym.min(esym.max(-(stiffness * e_db + damping * angularVelocity) * inv_tau, -1.0), 1.0)
+        # motor torque with back-EMF, current-limited to the stall torque
+        u = esym.min(esym.max(tau * (v - angularVelocity / wnl), -tau), tau)
         return -u  # the connector expects the restoring torque
 
     return spring_torque
@@ -205,17 +210,13 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         e1 /= np.linalg.norm(e1)
         r_h = np.column_stack([e1, np.cross(axis, e1), axis])
         b0, b1 = seg_body[(m, "a")], seg_body[(m, "b")]
-        mk, rm = [], []
+        mk = []
         for b in (b0, b1):
             tb = refs[b]
             loc = tb[:3, :3].T @ (origin - tb[:3, 3])
-            mk.append(
-                mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=objs[b], localPosition=list(loc)))
-            )
-            rm.append((tb[:3, :3].T @ r_h).tolist())
-        mbs.AddObject(
-            eii.ObjectJointRevoluteZ(markerNumbers=mk, rotationMarker0=rm[0], rotationMarker1=rm[1])
-        )
+            ht = exu.HT(rotation=tb[:3, :3].T @ r_h, translation=loc)
+            mk.append(mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=objs[b], localHT=ht)))
+        mbs.AddObject(eii.ObjectJointRevoluteZ(markerNumbers=mk))
         servo = pt.servo
         uf = CreateSymbolicUserFunction(
             mbs,
@@ -229,8 +230,6 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
                 markerNumbers=mk,
                 stiffness=servo.stiffness,
                 damping=servo.damping,
-                rotationMarker0=rm[0],
-                rotationMarker1=rm[1],
                 offset=0.0,
                 springTorqueUserFunction=uf,
             )
@@ -242,7 +241,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
             raise SettingsError(f"SimSettings.fixed_parts: unknown part {name!r} in {morph.name!r}")
         bi = seg_body[(name, "a")]
         mbs.CreateGenericJoint(
-            bodyNumbers=[ground, objs[bi]],
+            itemNumbers=[ground, objs[bi]],
             position=list(refs[bi][:3, 3]),
             constrainedAxes=[1, 1, 1, 1, 1, 1],
             useGlobalFrame=True,

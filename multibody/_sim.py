@@ -98,11 +98,11 @@ class RobotSim:
         ti.minimumStepSize = sv.min_step
         ti.discontinuous.useRecommendedStepSize = sv.use_recommended_step
         if sv.dense:
-            s.linearSolverType = exu.LinearSolverType.EigenDense
-        s.solutionSettings.writeSolutionToFile = False
-        s.solutionSettings.sensorsWritePeriod = 1e9
-        s.displayComputationTime = False
-        s.displayStatistics = False
+            s.linearSolver.solverType = exu.LinearSolverType.EigenDense
+        s.solution.file.write = False
+        s.solution.sensors.active = False
+        s.show.computationTime = False
+        s.show.statistics = False
         return s
 
     # ------------------------------------------------------------------ stepping API
@@ -278,7 +278,8 @@ class RobotSim:
         tq = -np.array([mbs.GetObjectOutput(s, _OV.TorqueLocal) for s in self._sys.springs])
         rel, pos = self.marker_pose()
         yaw, pitch, roll = euler_angles_zyx(rel)
-        forces = np.array([mbs.GetObjectOutput(c, _OV.Force) for c in self._sys.contacts])
+        # the connector reports the force on marker 0 (the ground sphere); negate for the robot
+        forces = -np.array([mbs.GetObjectOutput(c, _OV.Force) for c in self._sys.contacts])
         return Sensors(
             time=self.time,
             q=q,
@@ -298,9 +299,9 @@ class RobotSim:
         mbs = self._sys.mbs
         kin = pot = 0.0
         for bi, obj in enumerate(self._sys.body_objects):
-            p = mbs.GetObjectParameter(obj, "physicsMass")
-            inertia = np.asarray(mbs.GetObjectParameter(obj, "physicsInertia"))
-            com = np.asarray(mbs.GetObjectParameter(obj, "physicsCenterOfMass"))
+            p = mbs.GetObjectParameter(obj, "mass")
+            inertia = np.asarray(mbs.GetObjectParameter(obj, "inertia"))
+            com = np.asarray(mbs.GetObjectParameter(obj, "centerOfMass"))
             rot, pos = self.body_pose(bi)
             nd = self._sys.body_nodes[bi]
             v = np.asarray(mbs.GetNodeOutput(nd, _OV.Velocity))

@@ -1,0 +1,39 @@
+"""Ground contact: a dropped module settles without drift; energy and penetration checks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from multibody import SimSettings, build_robot, parse_morphology
+
+ONE = {"name": "one", "parts": [{"name": "m", "type": "y1"}]}
+
+
+@pytest.mark.parametrize("contact", ["default", "sweep"])
+def test_dropped_module_comes_to_rest_without_drift(contact):
+    sim = build_robot(parse_morphology(ONE, "one"), SimSettings(contact=contact))
+    sim.reset(height=0.02)
+    kin0, pot0 = sim.energy()
+    assert kin0 == pytest.approx(0.0, abs=1e-12)
+    assert pot0 == pytest.approx(0.055 * 9.81 * (0.026 + 0.02), rel=0.05)
+    energies = []
+    for _ in range(100):  # 1 s
+        sim.advance(0.01)
+        energies.append(sum(sim.energy()))
+    # contact and servo only dissipate: total energy never rises above the start (+1 %)
+    assert max(energies) <= (kin0 + pot0) * 1.01
+    p_mid = sim.read_sensors().marker_position
+    for _ in range(100):
+        sim.advance(0.01)
+    s = sim.read_sensors()
+    kin, _ = sim.energy()
+    assert kin < 1e-8
+    assert np.linalg.norm(s.marker_position[:2] - p_mid[:2]) < 2e-5  # no drift, m
+    assert abs(s.marker_position[2] - 0.026) < 1e-3  # resting on its face
+    # static load 0.054 N per corner over the contact stiffness
+    k = sim.settings.contact_settings.stiffness
+    assert 0.0 < sim.max_penetration() < 3 * 0.055 * 9.81 / 4 / k
+    # ground reaction carries the weight
+    assert s.contact_forces[:, 2].sum() == pytest.approx(0.055 * 9.81, rel=0.02)
+    assert s.upright
