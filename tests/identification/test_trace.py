@@ -1,0 +1,65 @@
+import numpy as np
+import pytest
+
+from identification import (
+    CalibrationFileError,
+    IdentificationError,
+    TraceData,
+    read_trace_csv,
+    synthesize_trace,
+    write_trace_csv,
+)
+from identification._trace_filter import TraceFilterConfig, filter_trace
+
+
+def test_trace_round_trip(tmp_path):
+    trace = synthesize_trace(duration_s=1.0, seed=3)
+    back = read_trace_csv(write_trace_csv(trace, tmp_path / "t.csv"))
+    np.testing.assert_allclose(back.time_s, trace.time_s)
+    np.testing.assert_allclose(back.reading, trace.reading)
+    np.testing.assert_allclose(back.angle_deg, trace.angle_deg, rtol=1e-8)
+    assert list(back.servo) == list(trace.servo)
+
+
+@pytest.mark.parametrize(
+    ("text", "row", "column"),
+    [
+        ("time_s\n0\n", 1, "reading"),
+        ("time_s,reading\n0,70\n0.1,x\n", 3, "reading"),
+        ("time_s,reading\n0,70\n0,71\n", 3, "time_s"),
+        ("time_s,reading\n0.1,70\n0.0,71\n", 3, "time_s"),
+        ("time_s,reading\n0,inf\n", 2, "reading"),
+    ],
+)
+def test_bad_trace_files(tmp_path, text, row, column):
+    path = tmp_path / "t.csv"
+    path.write_text(text)
+    with pytest.raises(CalibrationFileError) as info:
+        read_trace_csv(path)
+    assert (info.value.row, info.value.column) == (row, column)
+    assert str(path) in str(info.value)
+
+
+def test_filter_trace_on_synthetic_data(calibration):
+    trace = synthesize_trace(duration_s=6.0, seed=4)
+    result = filter_trace(trace, calibration)
+    assert result.frequency_hz == pytest.approx(0.5, rel=0.01)
+    raw = np.sqrt(np.mean((result.raw_angle_deg - trace.angle_deg) ** 2))
+    filt = np.sqrt(np.mean((result.filtered.position - trace.angle_deg) ** 2))
+    smooth = np.sqrt(np.mean((result.smoothed.position - trace.angle_deg) ** 2))
+    assert filt < 0.3 * raw and smooth < filt
+    assert result.nis.consistent
+    assert 0.5 < result.r_scale < 2.0  # the calibration's noise model fits the trace
+
+
+def test_filter_trace_rejects_bad_input(calibration):
+    trace = synthesize_trace(duration_s=2.0, seed=4)
+    t = trace.time_s.copy()
+    t[10:] += 0.5
+    with pytest.raises(IdentificationError, match="sample period"):
+        filter_trace(TraceData(t, trace.reading), calibration)
+    mixed = TraceData(trace.time_s, trace.reading, np.array(["0", "1"] * 50))
+    with pytest.raises(IdentificationError, match="mixes servos"):
+        filter_trace(mixed, calibration, TraceFilterConfig(tune=False))
+    with pytest.raises(IdentificationError):
+        TraceFilterConfig(model="unknown")
