@@ -52,6 +52,7 @@ class CpgController(Controller):
         super().__init__(graph.nodes, homogeneous, options)
 
     def global_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters shared by every module."""
         specs = [
             ParameterSpec("a_r", "1/s", 0.1, 200.0, 20.0, "amplitude convergence gain"),
             ParameterSpec("a_x", "1/s", 0.1, 200.0, 20.0, "offset convergence gain"),
@@ -68,6 +69,7 @@ class CpgController(Controller):
         return specs
 
     def module_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters of one module."""
         return (
             ParameterSpec("omega", "rad/s", 0.0, 6 * math.pi, math.pi / 2, "frequency"),
             ParameterSpec("R", "rad", 0.0, math.pi / 2, 0.5, "amplitude"),
@@ -76,6 +78,7 @@ class CpgController(Controller):
 
     @property
     def n_state(self) -> int:
+        """Number of controller states."""
         return 5 * self.n_modules
 
     def _n_internal(self) -> int:

@@ -96,11 +96,13 @@ class FourierController(Controller):
         super().__init__(modules, homogeneous, options)
 
     def global_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters shared by every module."""
         return (
             ParameterSpec("w", "rad/s", 2 * math.pi * 0.1, 2 * math.pi * 3, math.pi, "fundamental"),
         )
 
     def module_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters of one module."""
         specs = [
             ParameterSpec("A", "rad", 0.0, math.pi / 2, math.pi / 4, "amplitude"),
             ParameterSpec("a0", "1", -1.0, 1.0, 0.0, "constant term"),

@@ -99,6 +99,7 @@ class InverseSinusoidalController(Controller):
         super().__init__(modules, homogeneous, options)
 
     def module_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters of one module."""
         return (
             ParameterSpec("A", "rad", 1e-3, math.pi / 2, math.pi / 4, "core amplitude"),
             ParameterSpec("O", "rad", -math.pi / 2, math.pi / 2, 0.0, "core offset"),
@@ -108,6 +109,7 @@ class InverseSinusoidalController(Controller):
 
     @property
     def n_state(self) -> int:
+        """Number of controller states."""
         return 4 * self.n_modules
 
     def _update(self, x, q, t, dt, y, lim):

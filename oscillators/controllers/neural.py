@@ -64,6 +64,7 @@ class NeuralOscillatorController(Controller):
         super().__init__(modules, homogeneous, options)
 
     def module_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters of one module."""
         return (
             ParameterSpec("w_in", "1", -10.0, 10.0, 2.0, "input -> hidden weight"),
             ParameterSpec("b_h", "1", -5.0, 5.0, 0.1, "hidden bias"),
@@ -74,6 +75,7 @@ class NeuralOscillatorController(Controller):
 
     @property
     def n_state(self) -> int:
+        """Number of controller states."""
         return 2 * self.n_modules
 
     def _update(self, x, q, t, dt, y, lim):

@@ -30,9 +30,11 @@ class SinusoidalController(Controller):
     kind = "sinusoidal"
 
     def global_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters shared by every module."""
         return (ParameterSpec("f", "Hz", 0.1, 3.0, 0.5, "common oscillation frequency"),)
 
     def module_specs(self) -> Sequence[ParameterSpec]:
+        """Parameters of one module."""
         return (
             ParameterSpec("A", "rad", 0.0, math.pi / 2, math.pi / 4, "amplitude"),
             ParameterSpec("O", "rad", -math.pi / 2, math.pi / 2, 0.0, "offset"),
