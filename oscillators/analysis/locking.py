@@ -146,12 +146,33 @@ class Convergence:
         ``time * frequency`` (the paper's Fig. 8 measure).
     tol
         Tolerance (rad); the paper uses 0.1.
+    t, max_deviation
+        Times (s) and the largest ``|wrap(phase difference - desired)|`` (rad) at each.
     """
 
     converged: bool
     time: float
     cycles: float
     tol: float
+    t: np.ndarray
+    max_deviation: np.ndarray
+
+    def plot(self, ax=None):
+        """Largest phase-lag deviation over time, log scale, with the tolerance."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6, 3))
+        ax.semilogy(self.t, np.maximum(self.max_deviation, 1e-16))
+        ax.axhline(self.tol, color="k", ls="--", lw=0.8, label=f"tol {self.tol:g} rad")
+        if self.converged:
+            ax.axvline(
+                self.t[0] + self.time, color="r", ls=":", lw=0.8, label=f"{self.cycles:.2f} cycles"
+            )
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("max |lag error| (rad)")
+        ax.legend(fontsize="small")
+        return ax.figure
 
 
 def cycles_to_converge(
@@ -178,10 +199,11 @@ def cycles_to_converge(
         raise AnalysisError(f"frequency must be > 0 (Hz), got {frequency}")
     lock = phase_differences(phases, pairs, desired, window=(phases.t[0], phases.t[-1]))
     dev = np.abs(wrap(lock.differences - np.asarray(desired, dtype=float)))
-    ok = np.all(dev < tol, axis=1)
+    worst = np.max(dev, axis=1)
+    ok = worst < tol
     if not ok[-1]:
-        return Convergence(False, np.inf, np.inf, tol)
+        return Convergence(False, np.inf, np.inf, tol, phases.t, worst)
     bad = np.flatnonzero(~ok)
     k = bad[-1] + 1 if bad.size else 0
     time = float(phases.t[k] - phases.t[0])
-    return Convergence(True, time, time * frequency, tol)
+    return Convergence(True, time, time * frequency, tol, phases.t, worst)

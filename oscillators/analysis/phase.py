@@ -88,6 +88,17 @@ class PhaseData:
         """Number of oscillators."""
         return self.phase.shape[1]
 
+    def plot(self, ax=None):
+        """Wrapped phases over time."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(8, 3))
+        ax.plot(self.t, wrap(self.phase), ".", ms=1)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"phase (rad, {self.method})")
+        return ax.figure
+
 
 def _as_2d(t: np.ndarray, y: np.ndarray, where: str) -> tuple[np.ndarray, np.ndarray]:
     t = np.asarray(t, dtype=float)

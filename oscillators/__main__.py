@@ -1,0 +1,7 @@
+"""``python -m oscillators``: see :mod:`oscillators.demo`."""
+
+import sys
+
+from .demo import main
+
+sys.exit(main())
