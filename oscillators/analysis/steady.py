@@ -13,16 +13,16 @@ __all__ = ["SteadyState", "estimate_period", "steady_state"]
 
 
 def estimate_period(t: np.ndarray, y: np.ndarray, min_prominence: float = 0.1) -> float:
-    """Period (s) of a 1-D oscillation: mean spacing of its peaks over the last half."""
+    """Period (s) of a 1-D oscillation: mean spacing of the later half of its peaks."""
     t, y2 = _as_2d(t, y, "estimate_period")
-    half = t >= t[0] + 0.5 * (t[-1] - t[0])
-    tp = peak_times(t[half], y2[half, 0], min_prominence)
+    tp = peak_times(t, y2[:, 0], min_prominence)
     if tp.size < 2:
         raise AnalysisError(
-            f"estimate_period: found {tp.size} peak(s) in the last half of the record; "
-            "need at least 2 (record too short or not oscillating)"
+            f"estimate_period: found {tp.size} peak(s); need at least 2 "
+            "(record too short or not oscillating)"
         )
-    return float(np.mean(np.diff(tp)))
+    gaps = np.diff(tp)
+    return float(np.mean(gaps[len(gaps) // 2 :]))
 
 
 @dataclass(frozen=True)
