@@ -49,4 +49,4 @@ def test_dynamics_example(tmp_path):
     assert s["servo"]["fitted"]["wn"] == pytest.approx(30.0, rel=0.05)
     cpg = s["cpg_amplitude"]["a=20"]
     assert cpg["settling_time_s"] == pytest.approx(cpg["settling_time_analytic_s"], abs=1e-3)
-    assert cpg["poles"] == pytest.approx([[-10.0, 0.0], [-10.0, 0.0]], abs=1e-6)
+    assert sum(cpg["poles"], []) == pytest.approx([-10.0, 0.0, -10.0, 0.0], abs=1e-6)
