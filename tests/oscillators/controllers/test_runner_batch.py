@@ -1,0 +1,74 @@
+import numpy as np
+import pytest
+
+from oscillators.controllers import ControllerParameterError, ServoLag, ServoLimits
+from oscillators.controllers.reference import numpy_reference_run
+
+from .conftest import random_population
+
+KINDS = ["sinusoidal", "ffc", "tfc", "neural", "invsin", "cpg", "waveform", "walking"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_compiled_batch_matches_numpy_reference(controllers, kind):
+    c = controllers[kind]
+    ps = random_population(c, 4, seed=11)
+    if kind == "neural":
+        ps[:, 4] = [0.3, 1.0, 3.0, 6.0]
+    lim, plant = ServoLimits(max_rate=4.0), ServoLag(0.04)
+    a = c.simulate(ps, 300, limits=lim, plant=plant).setpoints
+    b = numpy_reference_run(c, ps, 300, limits=lim, plant=plant)
+    # tfc: the compiled normaliser is a rigorous upper bound, ~1e-4 above the sampled one
+    tol = 5e-4 if kind == "tfc" else 1e-6
+    np.testing.assert_allclose(a, b, atol=tol, rtol=0)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_instance_matches_batch(controllers, kind):
+    c = controllers[kind]
+    p = random_population(c, 1, seed=5)[0]
+    if kind == "neural":
+        p[4] = 2.0
+    plant = ServoLag(0.05)
+    batch = c.simulate(p, 200, plant=plant)
+    inst = c.make_instance(p)
+    y = np.zeros(c.n_modules)
+    a = plant.decay(0.01)
+    out = []
+    for _ in range(200):
+        u = inst.step(0.01, y).copy()
+        out.append(u)
+        y = u + (y - u) * a
+    np.testing.assert_allclose(np.array(out), batch.setpoints[0], atol=1e-12)
+    assert inst.time == pytest.approx(2.0, abs=1e-12)
+    np.testing.assert_allclose(inst.command, out[-1])
+
+
+def test_set_parameters_mid_run_keeps_state(controllers):
+    c = controllers["cpg"]
+    inst = c.make_instance()
+    u1 = inst.run_open_loop(300).copy()
+    inst.set_parameters({**c.layout.to_dict(c.layout.defaults()), "R[m0]": 1.0})
+    u2 = inst.run_open_loop(300)
+    # amplitudes follow a critically damped response: no jump at the change
+    assert np.abs(u2[0] - u1[-1]).max() < 0.05
+
+
+def test_runner_rejects_bad_input(controllers):
+    c = controllers["sinusoidal"]
+    inst = c.make_instance()
+    with pytest.raises(ControllerParameterError, match="dt"):
+        inst.step(0.0)
+    with pytest.raises(ControllerParameterError, match="initial position"):
+        c.make_instance(position=[0.0])
+    with pytest.raises(ControllerParameterError, match="multiple of chunk"):
+        c.simulate(c.layout.defaults(), 150)
+
+
+def test_rate_limit_starts_from_initial_position(controllers):
+    c = controllers["sinusoidal"]
+    inst = c.make_instance(
+        c.parameters({"O[tail]": 1.0}), ServoLimits(max_rate=1.0), position=[0, 0, 0, 0.5]
+    )
+    u = inst.step(0.01)
+    assert u[3] == pytest.approx(0.51)

@@ -1,0 +1,134 @@
+import casadi as ca
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from oscillators.controllers import (
+    FULL_NAMES,
+    Features,
+    feature_layout,
+    feature_map,
+    feature_waveform,
+    feature_waveform_sx,
+)
+
+IDX = {n: k for k, n in enumerate(FULL_NAMES)}
+
+
+def full(**kw):
+    f = np.array([0.4, 0.4, 0, 0, 1, 1, 0.5, 0.5, 1, 1, 0, 0, 1.0])
+    for k, v in kw.items():
+        f[IDX[k]] = v
+    return f
+
+
+def triangle(t, amp, off, period, c=0.0):
+    """Independent reference: symmetric triangle, rising through off at t = c."""
+    u = np.mod((t - c) / period, 1.0)
+    return off + amp * np.where(u < 0.25, 4 * u, np.where(u < 0.75, 2 - 4 * u, 4 * u - 4))
+
+
+T = np.linspace(0, 3, 3001)
+
+
+def test_all_neutral_is_symmetric_triangle():
+    np.testing.assert_allclose(
+        feature_waveform(T, full(A_up=0.5, A_down=0.5, B=0.1, C=0.2, D=1.5)),
+        triangle(T, 0.5, 0.1, 1.5, 0.2),
+        atol=1e-12,
+    )
+
+
+def test_features_off_map_to_neutral_values():
+    layout = feature_layout(Features.none())
+    m, c = feature_map(Features.none())
+    p = layout.to_vector(A_up=0.5, B=0.1, C=0.2, D=1.5)
+    np.testing.assert_allclose(m @ p + c, full(A_up=0.5, A_down=0.5, B=0.1, C=0.2, D=1.5))
+
+
+def test_symmetry_limits_sawtooth_and_reverse():
+    # dual off: E -> 1 is a sawtooth over the whole cycle, E -> -1 a reverse sawtooth
+    m, c = feature_map(Features(dual=False))
+    lay = feature_layout(Features(dual=False))
+    e = 0.98
+    w = feature_waveform(T, m @ lay.to_vector(A_up=1.0, E_up=e, D=1.0) + c)
+    dw = np.diff(w)
+    rising = dw > 0
+    assert rising.mean() == pytest.approx((1 + e) / 2, abs=0.01)
+    w = feature_waveform(T, m @ lay.to_vector(A_up=1.0, E_up=-e, D=1.0) + c)
+    assert (np.diff(w) > 0).mean() == pytest.approx((1 - e) / 2, abs=0.01)
+    w = feature_waveform(T, m @ lay.to_vector(A_up=1.0, E_up=0.0, D=1.0) + c)
+    np.testing.assert_allclose(w, triangle(T, 1.0, 0.0, 1.0), atol=1e-12)
+
+
+def test_dual_halves_are_independent():
+    w = feature_waveform(T, full(A_up=0.6, A_down=0.2, B=0.0, D=1.0))
+    assert w.max() == pytest.approx(0.6) and w.min() == pytest.approx(-0.2)
+    u = np.mod(T, 1.0)
+    np.testing.assert_allclose(w[u < 0.5], triangle(T, 0.6, 0, 1.0)[u < 0.5], atol=1e-12)
+
+
+def test_width_skew_and_squareness():
+    f = full(A_up=1.0, A_down=1.0, alpha_up=0.5, gamma_up=0.0, D=1.0)
+    w = feature_waveform(T, f)
+    u = np.mod(T, 1.0)
+    # pulse in the first quarter only (alpha 0.5 of the half, skew 0 = at the start)
+    assert np.all(w[(u > 0.25) & (u < 0.5)] == 0)
+    assert w[(u < 0.25)].max() == pytest.approx(1.0)
+    # skew 1: the pulse sits at the end of the half
+    w = feature_waveform(T, full(A_up=1.0, alpha_up=0.5, gamma_up=1.0, D=1.0))
+    assert np.all(w[(u > 0.0) & (u < 0.25)] == 0) and w[(u > 0.25) & (u < 0.5)].max() == 1.0
+    # skew has no effect at full width
+    np.testing.assert_array_equal(
+        feature_waveform(T, full(gamma_up=0.1)), feature_waveform(T, full(gamma_up=0.9))
+    )
+    # squareness: clipped at q, rescaled: the plateau reaches the full amplitude
+    w = feature_waveform(T, full(A_up=1.0, q_up=0.25, D=1.0))
+    assert w.max() == pytest.approx(1.0)
+    assert np.mean(np.isclose(w, 1.0)) == pytest.approx(0.5 * 0.75, abs=0.01)
+
+
+SHAPE = st.tuples(
+    st.floats(-1.5, 1.5), st.floats(-1.5, 1.5),  # amplitudes
+    st.floats(-0.98, 0.98), st.floats(-0.98, 0.98),  # symmetry
+    st.floats(0.05, 1.0), st.floats(0.05, 1.0),  # width
+    st.floats(0.0, 1.0), st.floats(0.0, 1.0),  # skew
+    st.floats(0.02, 1.0), st.floats(0.02, 1.0),  # squareness
+    st.floats(-1.0, 1.0), st.floats(-5.0, 5.0), st.floats(0.1, 5.0),  # B, C, D
+)  # fmt: skip
+
+
+@settings(max_examples=150, deadline=None)
+@given(SHAPE)
+def test_period_range_and_continuity(shape):
+    f = np.array(shape)
+    a_u, a_d, e_u, e_d, al_u, al_d, _, _, q_u, q_d, b, _, d = f
+    t = np.linspace(0, 2 * d, 20001)
+    w = feature_waveform(t, f)
+    # period
+    np.testing.assert_allclose(feature_waveform(t + d, f), w, atol=1e-9)
+    # range
+    assert w.max() <= b + max(a_u, 0) - min(a_d, 0) + 1e-12
+    assert w.min() >= b + min(a_u, 0) - max(a_d, 0) - 1e-12
+    # continuity: no jump larger than the steepest slope allows over one sample
+    slope = 0.0
+    for amp, e, al, q in ((a_u, e_u, al_u, q_u), (a_d, e_d, al_d, q_d)):
+        p = (1 + e) / 2
+        slope = max(slope, abs(amp) / q / (al * min(p, 1 - p)) * 2 / d)
+    assert np.abs(np.diff(w)).max() <= slope * (t[1] - t[0]) * (1 + 1e-6) + 1e-12
+
+
+def test_symbolic_equals_numpy():
+    t = ca.SX.sym("t")
+    p = ca.SX.sym("p", 13)
+    fn = ca.Function("w", [t, p], [feature_waveform_sx(t, p)])
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        f = np.array([rng.uniform(lo, hi) for lo, hi in [
+            (-1, 1), (-1, 1), (-0.9, 0.9), (-0.9, 0.9), (0.1, 1), (0.1, 1), (0, 1), (0, 1),
+            (0.05, 1), (0.05, 1), (-1, 1), (-2, 2), (0.2, 3)]])  # fmt: skip
+        ts = rng.uniform(-5, 5, 50)
+        ref = feature_waveform(ts, f)
+        got = np.array([float(fn(x, f)) for x in ts])
+        np.testing.assert_allclose(got, ref, atol=1e-12)
