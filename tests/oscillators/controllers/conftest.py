@@ -6,8 +6,8 @@ import pytest
 from oscillators import chain
 from oscillators.controllers import (
     CpgController,
-    FeatureWaveformController,
     Features,
+    FeatureWaveformController,
     FourierController,
     InverseSinusoidalController,
     NeuralOscillatorController,

@@ -3,8 +3,8 @@ import pytest
 from oscillators import chain, star
 from oscillators.controllers import (
     CpgController,
-    FeatureWaveformController,
     Features,
+    FeatureWaveformController,
     FourierController,
     InverseSinusoidalController,
     NeuralOscillatorController,
