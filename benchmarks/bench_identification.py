@@ -26,14 +26,14 @@ from scipy.optimize import brentq
 
 from identification import (
     CalibrationConfig,
+    filter_trace,
     fit_calibration,
+    innovation_log_likelihood,
     run_filter,
     sinusoidal_model,
     synthesize_sweeps,
     synthesize_trace,
 )
-from identification._trace_filter import filter_trace
-from identification._tuning import innovation_log_likelihood
 
 
 def best_of(fn, repeats: int) -> float:

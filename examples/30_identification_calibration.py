@@ -19,15 +19,15 @@ from _common import cli, save_json
 from identification import (
     CalibrationConfig,
     SynthSweepConfig,
+    calibration_residuals,
     fit_calibration,
     read_sweeps_csv,
+    residual_sd_by_position,
     synthesize_sweeps,
     write_sweeps_csv,
+    write_table_csv,
 )
-from identification._fit_calibration import calibration_residuals
-from identification._noise import residual_sd_by_position
-from identification._plots import plot_calibration
-from identification._trace import write_table_csv
+from identification.plots import plot_calibration
 
 
 def _curve_error(calibration, truth: SynthSweepConfig) -> float:

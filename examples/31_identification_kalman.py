@@ -18,15 +18,16 @@ from _common import cli, save_json
 from identification import (
     CalibrationConfig,
     SineMotion,
+    TraceFilterConfig,
+    filter_trace,
     fit_calibration,
     nis_test,
     run_filter,
     synthesize_sweeps,
     synthesize_trace,
+    write_table_csv,
 )
-from identification._plots import plot_filter
-from identification._trace import write_table_csv
-from identification._trace_filter import TraceFilterConfig, filter_trace
+from identification.plots import plot_filter
 
 
 def _rmse(a, b) -> float:

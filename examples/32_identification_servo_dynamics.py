@@ -25,8 +25,8 @@ from identification import (
     cpg_amplitude_step,
     cpg_amplitude_system,
     fit_servo_model,
+    write_table_csv,
 )
-from identification._trace import write_table_csv
 
 
 def _servo_part(out_dir: Path, short: bool, rng: np.random.Generator) -> dict:

@@ -1,4 +1,9 @@
-"""Identification of servos and sensors: potentiometer calibration, noise, Kalman filters."""
+"""Identification of servos and sensors: potentiometer calibration, noise, Kalman filters.
+
+Plots live in :mod:`identification.plots` (matplotlib, imported on demand); command lines in
+:mod:`identification.calibrate`, :mod:`identification.filter` and :mod:`identification.synth`.
+See ``docs/identification.md``.
+"""
 
 from identification._calibration import Calibration
 from identification._consistency import ConsistencyTest, chi2_band, nees, nees_test, nis_test
@@ -9,7 +14,12 @@ from identification._cpg_dynamics import (
     cpg_amplitude_system,
     cpg_settling_time,
 )
-from identification._fit_calibration import CalibrationConfig, fit_calibration
+from identification._fit_calibration import (
+    CalibrationConfig,
+    CalibrationResiduals,
+    calibration_residuals,
+    fit_calibration,
+)
 from identification._kalman import (
     FilterResult,
     SmootherResult,
@@ -22,6 +32,7 @@ from identification._noise import (
     PotentiometerNoise,
     breusch_pagan_test,
     fit_noise_model,
+    residual_sd_by_position,
 )
 from identification._polymap import MonotonicityReport, PolynomialMap
 from identification._process_models import (
@@ -48,8 +59,14 @@ from identification._synth import (
     synthesize_sweeps,
     synthesize_trace,
 )
-from identification._trace import TraceData, read_trace_csv, write_trace_csv
-from identification._tuning import TuningResult, dominant_frequency, tune_noise
+from identification._trace import TraceData, read_trace_csv, write_table_csv, write_trace_csv
+from identification._trace_filter import TraceFilterConfig, TraceFilterResult, filter_trace
+from identification._tuning import (
+    TuningResult,
+    dominant_frequency,
+    innovation_log_likelihood,
+    tune_noise,
+)
 from identification.errors import (
     CalibrationFileError,
     CalibrationRangeError,
@@ -63,6 +80,7 @@ __all__ = [
     "CalibrationConfig",
     "CalibrationFileError",
     "CalibrationRangeError",
+    "CalibrationResiduals",
     "ConsistencyTest",
     "CpgDynamicsReport",
     "DegreeSelection",
@@ -85,9 +103,12 @@ __all__ = [
     "SweepData",
     "SynthSweepConfig",
     "TraceData",
+    "TraceFilterConfig",
+    "TraceFilterResult",
     "TuningResult",
     "analyse_cpg_amplitude",
     "breusch_pagan_test",
+    "calibration_residuals",
     "chi2_band",
     "constant_acceleration_model",
     "constant_velocity_model",
@@ -95,16 +116,19 @@ __all__ = [
     "cpg_amplitude_system",
     "cpg_settling_time",
     "dominant_frequency",
+    "filter_trace",
     "fit_calibration",
     "fit_noise_model",
     "fit_polynomial",
     "fit_servo_model",
+    "innovation_log_likelihood",
     "make_filter",
     "nees",
     "nees_test",
     "nis_test",
     "read_sweeps_csv",
     "read_trace_csv",
+    "residual_sd_by_position",
     "rts_smooth",
     "run_filter",
     "scaled_cost",
@@ -116,5 +140,6 @@ __all__ = [
     "tune_noise",
     "van_loan",
     "write_sweeps_csv",
+    "write_table_csv",
     "write_trace_csv",
 ]

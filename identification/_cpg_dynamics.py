@@ -7,11 +7,14 @@ damped with a double pole at ``-a/2``. Step response ``1 - (1 + a t / 2) exp(-a 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
+
+if TYPE_CHECKING:  # python-control is imported on use: it costs ~0.5 s at import
+    import control
 
 from identification.errors import ModelError
 
@@ -31,6 +34,8 @@ def cpg_amplitude_system(a: float = 20.0) -> control.TransferFunction:
     """
     if not a > 0:
         raise ModelError(f"the CPG gain a must be > 0 1/s, got {a}")
+    import control
+
     return control.tf([a**2 / 4.0], [1.0, a, a**2 / 4.0])
 
 
@@ -98,6 +103,8 @@ def analyse_cpg_amplitude(a: float = 20.0) -> CpgDynamicsReport:
     CpgDynamicsReport
         The figures, from python-control and from the closed form.
     """
+    import control
+
     sys = cpg_amplitude_system(a)
     t = np.linspace(0.0, 20.0 / a, 20001)
     info = control.step_info(sys, T=t, SettlingTimeThreshold=0.02)

@@ -8,11 +8,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
+
+if TYPE_CHECKING:  # python-control is imported on use: it costs ~0.5 s at import
+    import control
 
 from identification.errors import FitError, ModelError
 
@@ -86,6 +89,8 @@ class ServoModel:
 
     def to_control(self) -> control.TransferFunction:
         """Linear part ``wn^2 / (s^2 + 2 zeta wn s + wn^2)`` (the rate limit is dropped)."""
+        import control
+
         return control.tf([self.wn**2], [1.0, 2.0 * self.zeta * self.wn, self.wn**2])
 
 

@@ -93,7 +93,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(report(calibration))
         print(f"wrote {args.output}")
         if not args.no_plot:
-            from identification._plots import plot_calibration
+            from identification.plots import plot_calibration
 
             png = args.plot or args.output.with_suffix(".png")
             plot_calibration(data, calibration, png)

@@ -79,7 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if trace.angle_deg is not None:
         columns["angle_deg"] = trace.angle_deg
     write_table_csv(output, columns)
-    from identification._plots import plot_filter
+    from identification.plots import plot_filter
 
     plot_filter(result, png, truth_deg=trace.angle_deg)
     nis = result.nis

@@ -6,6 +6,8 @@ from identification import (
     chi2_band,
     constant_acceleration_model,
     constant_velocity_model,
+    dominant_frequency,
+    innovation_log_likelihood,
     make_filter,
     nees_test,
     nis_test,
@@ -14,7 +16,6 @@ from identification import (
     sinusoidal_model,
     tune_noise,
 )
-from identification._tuning import dominant_frequency, innovation_log_likelihood
 
 OMEGA, DT, OFFSET = 2 * np.pi * 0.5, 0.02, 90.0
 

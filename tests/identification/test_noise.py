@@ -9,8 +9,8 @@ from identification import (
     SynthSweepConfig,
     breusch_pagan_test,
     fit_noise_model,
+    residual_sd_by_position,
 )
-from identification._noise import residual_sd_by_position
 
 
 def test_recovers_linear_sd(rng):

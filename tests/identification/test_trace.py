@@ -5,11 +5,12 @@ from identification import (
     CalibrationFileError,
     IdentificationError,
     TraceData,
+    TraceFilterConfig,
+    filter_trace,
     read_trace_csv,
     synthesize_trace,
     write_trace_csv,
 )
-from identification._trace_filter import TraceFilterConfig, filter_trace
 
 
 def test_trace_round_trip(tmp_path):
