@@ -1,0 +1,172 @@
+"""``python -m cosim.run ybot --delay 50ms``: run one robot experiment from the command line.
+
+A thin CLI: it parses the arguments into a :class:`cosim.experiment.RunConfig` (starting from
+a scenario file when the target is one) and calls :func:`cosim.experiment.run_experiment`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from dataclasses import replace
+
+from .durations import ACCEPTED_FORMS, parse_duration
+from .errors import CosimError
+from .experiment import CONTROLLERS, Outputs, RunConfig, run_experiment
+from .gait import load_gait
+from .links import POLICIES, LinkSettings
+from .scenario import is_scenario_file, load_scenario
+
+__all__ = ["build_parser", "config_from_args", "format_summary", "main"]
+
+
+def _duration(text: str) -> float:
+    try:
+        return parse_duration(text)
+    except CosimError as e:
+        raise argparse.ArgumentTypeError(
+            f"invalid duration {text!r}; accepted forms: {ACCEPTED_FORMS}"
+        ) from e
+
+
+def _probability(text: str) -> float:
+    try:
+        v = float(text.rstrip("%")) / (100 if text.endswith("%") else 1)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(
+            f"invalid probability {text!r}; give a number in [0, 1] or a percentage like 5%"
+        ) from e
+    if not 0 <= v <= 1:
+        raise argparse.ArgumentTypeError(f"probability {text!r} is outside [0, 1]")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``python -m cosim.run``."""
+    p = argparse.ArgumentParser(
+        prog="python -m cosim.run",
+        description="Co-simulate a modular robot with a distributed CPG over lossy, delayed "
+        "links on the Exudyn plant, and write time series, a JSON summary and plots.",
+        epilog=f"Durations: {ACCEPTED_FORMS}.",
+    )
+    p.add_argument(
+        "target",
+        help="built-in morphology (ybot, yamor_snake, ...), a morphology "
+        "file, or a scenario file (.toml/.yaml with an [experiment] table)",
+    )
+    p.add_argument("--duration", type=_duration, help="simulated time (default 20s)")
+    p.add_argument("--delay", type=_duration, help="link delay (default 0ms)")
+    p.add_argument(
+        "--comm-period",
+        type=_duration,
+        help="communication period of every link (default: every control step)",
+    )
+    p.add_argument("--jitter", type=_duration, help="random extra delay, up to this much")
+    p.add_argument("--loss", type=_probability, help="i.i.d. packet loss probability")
+    p.add_argument(
+        "--policy", choices=POLICIES, help="between messages: zero, hold (default) or extrapolate"
+    )
+    p.add_argument("--controller", choices=CONTROLLERS, help="controller (default cpg)")
+    p.add_argument("--params", metavar="FILE", help="gait parameters (TOML/JSON)")
+    p.add_argument("--cof", type=float, help="coefficient of friction (default 0.8)")
+    p.add_argument("--seed", type=int, help="random seed (default 0)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/<timestamp>)")
+    p.add_argument(
+        "--plot",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="write PNG plots (default on)",
+    )
+    p.add_argument(
+        "--video", action="store_true", default=None, help="write an animated top view (GIF)"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def config_from_args(args: argparse.Namespace) -> RunConfig:
+    """Merge a scenario file (if given) with the command-line options."""
+    if is_scenario_file(args.target):
+        cfg = load_scenario(args.target)
+    else:
+        cfg = RunConfig(morphology=args.target)
+    link = cfg.link
+    changes = {
+        "delay": args.delay,
+        "period": args.comm_period,
+        "jitter": args.jitter,
+        "loss": args.loss,
+        "policy": args.policy,
+    }
+    changes = {k: v for k, v in changes.items() if v is not None}
+    if changes:
+        link = replace(link, **changes)
+    if link.period is None:
+        link = replace(link, period=cfg.timing.control_step)
+    link = LinkSettings(**{f: getattr(link, f) for f in link.__dataclass_fields__})
+    out = cfg.outputs
+    out = Outputs(
+        folder=args.out if args.out is not None else out.folder,
+        plot=out.plot if args.plot is None else args.plot,
+        video=out.video if args.video is None else args.video,
+    )
+    kw = {"link": link, "outputs": out}
+    for name in ("duration", "controller", "cof", "seed"):
+        if getattr(args, name) is not None:
+            kw[name] = getattr(args, name)
+    if args.params is not None:
+        kw["gait"] = load_gait(args.params)
+    return replace(cfg, **kw)
+
+
+def format_summary(summary: dict) -> str:
+    """Human-readable summary lines."""
+    r, s = summary["results"], summary["settings"]
+    ln = s["link"]
+    lines = [
+        f"robot {summary['info']['morphology']} ({', '.join(summary['info']['modules'])}), "
+        f"controller {s['controller']}, {s['duration']:g} s simulated in "
+        f"{r['wall_time_s']:.1f} s ({r['real_time_factor']:.1f}x real time)",
+        f"links: period {ln['period']} s, delay {ln['delay']} s, jitter {ln['jitter']} s, "
+        f"loss {ln['loss']}, policy {ln['policy']}",
+        f"distance {100 * r['distance_m']:.1f} cm, speed {r['speed_cm_s']:.2f} cm/s, "
+        f"{'upright' if r['upright_at_end'] else 'FLIPPED'} at the end",
+    ]
+    if "phase_lag" in r:
+        pl = r["phase_lag"]
+        lines.append(
+            f"phase-lag error over {pl['window_s'][0]:.1f}-{pl['window_s'][1]:.1f} s: mean "
+            f"{pl['mean_abs_error_rad']:.3f} rad, max {pl['max_abs_error_rad']:.3f} rad"
+        )
+    lk = r["links"]
+    lines.append(
+        f"messages: {lk['sent']} sent, {lk['delivered']} delivered, {lk['lost']} lost "
+        f"({100 * lk['loss_ratio']:.1f} %), {lk['stale']} stale"
+    )
+    if summary.get("files"):
+        lines.append(f"output: {summary['files']['summary'].rsplit('/', 1)[0]}")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        cfg = config_from_args(args)
+        summary = run_experiment(cfg, progress=False if args.quiet else None)
+    except CosimError as e:
+        parser.exit(2, f"{parser.prog}: error: {e}\n")
+    except Exception as e:  # multibody errors (unknown morphology, diverged) end here
+        from multibody import MultibodyError
+
+        if isinstance(e, MultibodyError):
+            parser.exit(2, f"{parser.prog}: error: {e}\n")
+        raise
+    print(format_summary(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
