@@ -98,20 +98,50 @@ class Calibration:
         return self.maps[key]
 
     def reading_to_angle(
-        self, reading: ArrayLike, servo: str | int | None = None, direction: ArrayLike = None
+        self,
+        reading: ArrayLike,
+        servo: str | int | None = None,
+        direction: ArrayLike = None,
+        *,
+        extrapolate: bool = True,
     ) -> NDArray[np.float64] | float:
         """Angle (deg) from potentiometer reading (counts), scalar or array.
 
         ``direction`` (``"up"``/``"down"``) applies a fitted hysteresis term; None averages.
-        Readings outside the working range use the linear continuation of the polynomial.
+        Readings outside the working range use the linear continuation of the polynomial, or
+        raise :class:`CalibrationRangeError` with ``extrapolate=False``.
         """
-        return self.map_for(servo).reading_to_angle(reading, direction)
+        return self.map_for(servo).reading_to_angle(reading, direction, extrapolate=extrapolate)
 
     def angle_to_reading(
-        self, angle_deg: ArrayLike, servo: str | int | None = None, direction: ArrayLike = None
+        self,
+        angle_deg: ArrayLike,
+        servo: str | int | None = None,
+        direction: ArrayLike = None,
+        *,
+        extrapolate: bool = True,
     ) -> NDArray[np.float64] | float:
         """Expected reading (counts) at ``angle_deg`` (deg), the inverse of reading_to_angle."""
-        return self.map_for(servo).angle_to_reading(angle_deg, direction)
+        return self.map_for(servo).angle_to_reading(angle_deg, direction, extrapolate=extrapolate)
+
+    def simulate_readings(
+        self,
+        angle_deg: ArrayLike,
+        rng: np.random.Generator,
+        servo: str | int | None = None,
+        *,
+        quantize: bool = True,
+    ) -> NDArray[np.float64]:
+        """Noisy readings (counts) a potentiometer would give at ``angle_deg`` (deg).
+
+        ``angle_to_reading(angle) + N(0, reading_sd(angle)^2)``, rounded to whole counts when
+        ``quantize``; for simulated boards and sensors.
+        """
+        angle = np.asarray(angle_deg, dtype=float)
+        mean = np.asarray(self.angle_to_reading(angle, servo), dtype=float)
+        sd = np.asarray(self.reading_sd(angle, servo), dtype=float)
+        reading = mean + sd * rng.normal(size=angle.shape)
+        return np.round(reading) if quantize else reading
 
     def reading_sd(
         self, angle_deg: ArrayLike, servo: str | int | None = None

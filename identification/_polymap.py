@@ -17,7 +17,7 @@ import numpy as np
 from numpy.polynomial import Polynomial
 from numpy.typing import ArrayLike, NDArray
 
-from identification.errors import FitError, ModelError
+from identification.errors import CalibrationRangeError, FitError, ModelError
 
 Direction = str | None
 
@@ -100,24 +100,46 @@ class PolynomialMap:
         value = self._poly.deriv()(self._u(reading)) / self.reading_scale
         return float(value) if np.ndim(value) == 0 else value
 
-    def reading_to_angle(self, reading: ArrayLike, direction: ArrayLike | None = None):
-        """Angle (deg) from reading (counts); ``direction`` ``"up"``/``"down"``/None."""
+    def reading_to_angle(
+        self, reading: ArrayLike, direction: ArrayLike | None = None, *, extrapolate: bool = True
+    ):
+        """Angle (deg) from reading (counts); ``direction`` ``"up"``/``"down"``/None.
+
+        With ``extrapolate=False`` a reading outside the working range raises
+        :class:`CalibrationRangeError`; otherwise the map continues linearly.
+        """
         p = np.asarray(reading, dtype=float)
+        if not extrapolate:
+            self._check_range(p, self.reading_min, self.reading_max, "reading", "counts")
         out = self._core(p) + self.hysteresis_deg * direction_sign(direction, None)
         return float(out) if np.ndim(out) == 0 else out
 
-    def angle_to_reading(self, angle_deg: ArrayLike, direction: ArrayLike | None = None):
+    def _check_range(self, values: NDArray, lo: float, hi: float, name: str, unit: str) -> None:
+        lo, hi = min(lo, hi), max(lo, hi)
+        bad = values[(values < lo) | (values > hi) | ~np.isfinite(values)]
+        if bad.size:
+            raise CalibrationRangeError(
+                f"{name} {bad.ravel()[0]:.6g} {unit} is outside the calibrated range "
+                f"[{lo:.6g}, {hi:.6g}] {unit}; recalibrate over a wider sweep or pass "
+                "extrapolate=True to continue the map linearly"
+            )
+
+    def angle_to_reading(
+        self, angle_deg: ArrayLike, direction: ArrayLike | None = None, *, extrapolate: bool = True
+    ):
         """Reading (counts) whose calibrated angle is ``angle_deg`` (deg); needs monotonicity.
 
         Solved by vectorised bisection inside the working range (to 1e-10 counts) and in closed
-        form on the linear continuations.
+        form on the linear continuations; ``extrapolate=False`` raises
+        :class:`CalibrationRangeError` for angles beyond the working range instead.
         """
         target = np.asarray(angle_deg, dtype=float) - self.hysteresis_deg * direction_sign(
             direction, None
         )
-        target = np.broadcast_to(target, np.broadcast_shapes(target.shape)).astype(float)
         lo, hi = self.reading_min, self.reading_max
         s_lo, s_hi = float(self._core(lo)), float(self._core(hi))
+        if not extrapolate:
+            self._check_range(target, s_lo, s_hi, "angle", "deg")
         sign = 1.0 if s_hi > s_lo else -1.0
         a = np.full(target.shape, lo)
         b = np.full(target.shape, hi)
@@ -141,8 +163,15 @@ class PolynomialMap:
         """
         grid = np.linspace(self.reading_min, self.reading_max, 2001)
         slopes = np.asarray(self.slope(grid))
-        roots = self._poly.deriv().roots() if self.degree > 1 else np.array([])
-        real = roots[np.abs(roots.imag) < 1e-9].real * self.reading_scale + self.reading_mean
+        deriv = self._poly.deriv()
+        # drop negligible leading terms: they make the companion-matrix roots meaningless
+        deriv = deriv.trim(1e-12 * float(np.max(np.abs(deriv.coef))) if deriv.coef.any() else 0)
+        roots = deriv.roots() if deriv.degree() > 0 else np.array([], dtype=complex)
+        real_u = roots[np.abs(roots.imag) < 1e-9].real
+        # keep true turning points only: the slope must vanish there, relative to its size
+        scale = float(np.max(np.abs(slopes))) * self.reading_scale or 1.0
+        real_u = real_u[np.abs(deriv(real_u)) <= 1e-8 * scale]
+        real = real_u * self.reading_scale + self.reading_mean
         inside = real[(real > self.reading_min) & (real < self.reading_max)]
         monotonic = bool(inside.size == 0 and (np.all(slopes > 0) or np.all(slopes < 0)))
         roundtrip = 0.0

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from scipy import stats
 
 from identification._atomic import save_figure_atomic
 from identification._calibration import Calibration
@@ -87,6 +88,10 @@ def plot_filter(result: TraceFilterResult, path: str | Path, truth_deg=None) -> 
     nis = result.nis
     ax_nis.axhline(nis.mean, color="C0", label=f"mean NIS {nis.mean:.3f}")
     ax_nis.axhspan(nis.lower, nis.upper, color="C2", alpha=0.3, label="95 % band of the mean")
+    single = stats.chi2.ppf([nis.alpha / 2, 1 - nis.alpha / 2], nis.dof)
+    for value in single:
+        ax_nis.axhline(value, color="0.3", ls=":", lw=1)
+    ax_nis.plot([], [], color="0.3", ls=":", label="95 % band of one sample")
     ax_nis.set(
         xlabel="time (s)", ylabel="NIS", title="consistent" if nis.consistent else "NOT consistent"
     )

@@ -7,6 +7,7 @@ from identification import (
     Calibration,
     CalibrationConfig,
     CalibrationFileError,
+    CalibrationRangeError,
     IdentificationError,
     fit_calibration,
 )
@@ -82,3 +83,29 @@ def test_bad_json_files(tmp_path, calibration):
     assert info.value.column == "noise_model"
     with pytest.raises(CalibrationFileError, match="not found"):
         Calibration.load(tmp_path / "missing.json")
+
+
+def test_range_checks_without_extrapolation(calibration):
+    mapping = calibration.map_for()
+    inside = 0.5 * (mapping.reading_min + mapping.reading_max)
+    assert calibration.reading_to_angle(inside, extrapolate=False) == calibration.reading_to_angle(
+        inside
+    )
+    with pytest.raises(CalibrationRangeError, match="outside the calibrated range") as info:
+        calibration.reading_to_angle([inside, mapping.reading_max + 5.0], extrapolate=False)
+    assert f"{mapping.reading_max + 5.0:.6g}" in str(info.value)
+    with pytest.raises(CalibrationRangeError, match="angle"):
+        calibration.angle_to_reading(400.0, extrapolate=False)
+    # with extrapolation the map continues linearly and stays invertible
+    far = calibration.angle_to_reading(400.0)
+    assert calibration.reading_to_angle(far) == pytest.approx(400.0, abs=1e-8)
+
+
+def test_simulate_readings_follow_the_noise_model(calibration):
+    rng = np.random.default_rng(7)
+    angle = np.full(20000, 120.0)
+    readings = calibration.simulate_readings(angle, rng, quantize=False)
+    assert readings.mean() == pytest.approx(calibration.angle_to_reading(120.0), abs=0.1)
+    assert readings.std() == pytest.approx(calibration.reading_sd(120.0), rel=0.03)
+    quantized = calibration.simulate_readings(angle[:10], rng)
+    np.testing.assert_array_equal(quantized, np.round(quantized))

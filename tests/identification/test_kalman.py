@@ -168,3 +168,14 @@ def test_input_validation():
         run_filter(constant_velocity_model(1.0, DT), [], 1.0)
     with pytest.raises(ModelError):
         run_filter(constant_velocity_model(1.0, DT), [1.0, 2.0], -1.0)
+
+
+def test_tuned_measurement_variance_helper(rng):
+    truth = sinusoidal_model(OMEGA, 100.0, DT, offset=OFFSET)
+    _, z = simulate(truth, 600, 4.0, rng, [OFFSET, 0.0])
+    tuned = tune_noise(truth, z, lambda p: 1.0 + 0.0 * p)
+    assert tuned.measurement_variance(2.0) == pytest.approx(2.0 * tuned.r_scale)
+    assert tuned.measurement_variance(lambda p: 2.0 * np.ones_like(p))(np.zeros(1))[0] == (
+        pytest.approx(2.0 * tuned.r_scale)
+    )
+    assert tuned.r_scale == pytest.approx(4.0, rel=0.25)

@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.polynomial import Polynomial
 
 from identification import (
@@ -153,3 +155,18 @@ def test_fit_errors():
         fit_polynomial(np.ones(20), np.arange(20.0), 2)
     with pytest.raises(FitError):
         CalibrationConfig(method="magic")
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    coefficients=st.lists(st.floats(-3.0, 3.0), min_size=2, max_size=5),
+    angles=st.lists(st.floats(-300.0, 300.0), min_size=1, max_size=20),
+)
+def test_inversion_property(coefficients, angles):
+    # make the polynomial monotonic on [-1, 1]: slope c1 dominates the other terms
+    coef = list(coefficients)
+    coef[1] = 1.0 + sum(k * abs(c) for k, c in enumerate(coef) if k > 1) + abs(coef[1])
+    mapping = PolynomialMap(tuple(coef), 100.0, 50.0, 50.0, 150.0)
+    assert mapping.check_monotonic().monotonic
+    readings = mapping.angle_to_reading(np.array(angles))
+    np.testing.assert_allclose(mapping.reading_to_angle(readings), angles, atol=1e-7)
