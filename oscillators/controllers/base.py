@@ -233,7 +233,7 @@ class Controller:
         limits: ServoLimits | None = None,
         plant: ServoLag | None = None,
         chunk: int = 100,
-        threads: int = 2,
+        threads: int = 1,
     ):
         """Batch evaluation of a population in closed loop with a servo lag (compiled).
 

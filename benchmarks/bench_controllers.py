@@ -1,0 +1,103 @@
+"""Evaluations per second of every controller: compiled population run vs numpy references.
+
+One evaluation = one parameter set run for 10 s at 10 ms (1000 control steps) in closed
+loop with a first-order servo lag (tau = 40 ms). The compiled path is
+``Controller.simulate`` (block of steps in C, mapped over the population), timed end to
+end after a warm-up call that compiles. Two numpy baselines run in the same process:
+
+* ``numpy`` (the speed-up target): the reference evaluated one parameter set at a time,
+  numpy over the modules per step -- what a Python controller loop costs per candidate.
+  Measured on a subset of the population and expressed per evaluation.
+* ``numpy_vectorised``: the same reference vectorised over the whole population per step
+  (a stronger baseline, printed for honesty).
+
+Usage: ``python benchmarks/bench_controllers.py [--quick] [--population 1000]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from oscillators import chain
+from oscillators.controllers import (
+    CpgController,
+    FourierController,
+    InverseSinusoidalController,
+    NeuralOscillatorController,
+    ServoLag,
+    ServoLimits,
+    SinusoidalController,
+    WalkingController,
+)
+from oscillators.controllers.reference import numpy_reference_run
+
+YBOT = ("head_l", "head_r", "spine", "tail")
+
+
+def controllers() -> dict:
+    return {
+        "sinusoidal": SinusoidalController(YBOT),
+        "ffc": FourierController(YBOT, 1),
+        "tfc": FourierController(YBOT, 2),
+        "neural": NeuralOscillatorController(YBOT),
+        "invsin": InverseSinusoidalController(YBOT),
+        "cpg": CpgController(chain(4, bias=math.pi / 2)),
+        "walking": WalkingController("reduced"),
+    }
+
+
+def population(c, m: int, seed: int = 0) -> np.ndarray:
+    lo, hi = c.layout.bounds()
+    return lo + (hi - lo) * np.random.default_rng(seed).random((m, len(lo)))
+
+
+def best_of(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer repeats and samples (< 1 min)")
+    ap.add_argument("--population", type=int, default=1000)
+    args = ap.parse_args()
+    m, n_steps, dt = args.population, 1000, 0.01
+    n_single = 5 if args.quick else 25
+    repeat = 1 if args.quick else 3
+    lim, plant = ServoLimits(max_rate=6.0), ServoLag(0.04)
+    speedups = {}
+    for name, c in controllers().items():
+        ps = population(c, m)
+        c.simulate(ps[:2], 100, dt, lim, plant)  # compile the block
+        c.simulate(ps, n_steps, dt, lim, plant)  # compile the map, warm caches
+        t_c = best_of(lambda c=c, ps=ps: c.simulate(ps, n_steps, dt, lim, plant), repeat)
+        t_v = best_of(lambda c=c, ps=ps: numpy_reference_run(c, ps, n_steps, dt, lim, plant), 1)
+        t_s = best_of(
+            lambda c=c, ps=ps: [
+                numpy_reference_run(c, ps[k : k + 1], n_steps, dt, lim, plant)
+                for k in range(n_single)
+            ],
+            1,
+        )
+        ev_c, ev_v, ev_s = m / t_c, m / t_v, n_single / t_s
+        speedups[name] = ev_c / ev_s
+        print(
+            f"# {name:10s} compiled {ev_c:10.0f} eval/s | numpy per set {ev_s:8.1f} eval/s | "
+            f"numpy vectorised {ev_v:8.0f} eval/s"
+        )
+        print(f"BENCH {name}_evals_per_s {ev_c:.0f}")
+        print(f"BENCH {name}_speedup_vs_numpy {ev_c / ev_s:.1f}")
+        print(f"BENCH {name}_speedup_vs_numpy_vectorised {ev_c / ev_v:.2f}")
+    print(f"BENCH controllers_min_speedup_vs_numpy {min(speedups.values()):.1f}")
+
+
+if __name__ == "__main__":
+    main()
