@@ -1,5 +1,6 @@
 """Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
 
+from multibody._gaits import GaitResult, SineGait, run_gait, validation_gaits
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
@@ -13,6 +14,7 @@ __all__ = [
     "Connection",
     "ContactSettings",
     "FUTABA_S3003",
+    "GaitResult",
     "Morphology",
     "MorphologyError",
     "MultibodyError",
@@ -25,12 +27,15 @@ __all__ = [
     "SettingsError",
     "SimSettings",
     "SimulationDiverged",
+    "SineGait",
     "SolverSettings",
     "YAMOR_SERVO",
     "build_robot",
     "builtin_morphologies",
     "load_morphology",
     "parse_morphology",
+    "run_gait",
+    "validation_gaits",
     "y1_module",
     "yamor_module",
 ]

@@ -193,7 +193,8 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
                     frictionProportionalZone=cs.friction_regularization,
                     contactStiffness=cs.stiffness,
                     contactDamping=cs.damping,
-                    impactModel=0,
+                    impactModel=cs.impact_model,
+                    restitutionCoefficient=cs.restitution,
                 )
             )
             contacts.append(co)

@@ -17,13 +17,19 @@ class ContactSettings:
     stiffness : float
         Normal contact stiffness per corner, N/m.
     damping : float
-        Normal contact damping per corner, N s/m.
+        Linear normal contact damping per corner, N s/m (0 by default: a linear damper jumps
+        at touch-down and made Newton fail; Hunt-Crossley damping is used instead).
     friction_regularization : float
         Velocity below which Coulomb friction is proportional to slip velocity, m/s.
     sphere_radius : float
         Radius of the corner contact spheres, m.
     ground_radius : float
         Radius of the ground sphere, m (1e4 m: 12.5 um drop at 0.5 m from the origin).
+    impact_model : int
+        Exudyn impact model: 0 linear spring (+ linear damping), 1 Hunt-Crossley (damping
+        grows with penetration: continuous at touch-down), 2 Gonthier et al.
+    restitution : float
+        Coefficient of restitution used by impact models 1 and 2.
     corners : str
         ``"bottom"``: the corners of each block that face the ground at zero joint angles,
         without a module's inner corners on its hinge plane (enough for crawling); ``"all"``:
@@ -31,17 +37,19 @@ class ContactSettings:
     """
 
     stiffness: float = 1.0e4
-    damping: float = 10.0
-    friction_regularization: float = 2.0e-2
+    damping: float = 0.0
+    friction_regularization: float = 1.0e-2
     sphere_radius: float = 2.0e-3
     ground_radius: float = 1.0e4
+    impact_model: int = 1
+    restitution: float = 0.3
     corners: str = "bottom"
 
 
 #: Validated default contact (see the reference test) and a softer, faster one for sweeps.
 CONTACT_PRESETS: dict[str, ContactSettings] = {
     "default": ContactSettings(),
-    "sweep": ContactSettings(stiffness=1.0e3, damping=3.0, friction_regularization=3.0e-2),
+    "sweep": ContactSettings(stiffness=1.0e3, friction_regularization=3.0e-2),
 }
 
 
@@ -75,7 +83,7 @@ class SolverSettings:
         Use the EigenDense linear solver (fast for these small systems).
     """
 
-    step_size: float = 2.0e-3
+    step_size: float = 1.0e-3
     spectral_radius: float = 0.8
     relative_tolerance: float = 3.0e-3
     absolute_tolerance: float = 1.0e-10
@@ -147,11 +155,10 @@ class SimSettings:
     def reference(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:
         """Stiff-solver, small-step reference of the same physics (same contact model).
 
-        Step 0.5 ms, spectral radius 0.9, Newton relative tolerance 1e-7, full Jacobian updates.
+        Step 0.5 ms, spectral radius 0.9, Newton relative tolerance 1e-4 (tighter tolerances
+        made Newton fail at contact/servo kinks; 0.25 ms agrees with 0.5 ms within ~1 %).
         """
-        solver = SolverSettings(
-            step_size=5.0e-4, spectral_radius=0.9, relative_tolerance=1e-7, modified_newton=False
-        )
+        solver = SolverSettings(step_size=5.0e-4, spectral_radius=0.9, relative_tolerance=1e-4)
         return cls(cof=cof, contact=contact, solver=solver)
 
     def with_(self, **changes: object) -> SimSettings:

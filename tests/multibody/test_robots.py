@@ -1,0 +1,65 @@
+"""Whole robots: standing still, crawling direction, default settings vs a stiff reference."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from multibody import (
+    SimSettings,
+    SineGait,
+    build_robot,
+    builtin_morphologies,
+    load_morphology,
+    run_gait,
+    validation_gaits,
+)
+
+
+@pytest.mark.parametrize("name", builtin_morphologies())
+def test_stands_still_at_zero_targets_for_10_s(name):
+    sim = build_robot(load_morphology(name))
+    s0 = sim.read_sensors()
+    sim.advance(10.0)
+    s = sim.read_sensors()
+    assert s.time == pytest.approx(10.0)
+    assert np.linalg.norm(s.marker_position[:2] - s0.marker_position[:2]) < 1e-3
+    assert abs(s.marker_position[2] - s0.marker_position[2]) < 2e-3
+    assert np.max(np.abs(s.q)) < np.radians(3.0)
+    assert np.max(np.abs(s.qd)) < 1e-3
+    assert s.upright and abs(s.heading) < 1e-3
+    kin, _ = sim.energy()
+    assert kin < 1e-7
+
+
+@pytest.mark.parametrize("phase", [2.0, 2.5])
+def test_minibot_direction_follows_sign_of_phase_difference(phase):
+    """Thesis 3.1.1: the robot moves towards the module with the negative phase difference."""
+    sim = build_robot(load_morphology("minibot"))
+    # tail leads (phase > 0): the head lags -> moves towards the head (-x, head is at -x)
+    fwd = run_gait(sim, SineGait((0.7, 0.7), (0.0, phase)), 5.0)
+    back = run_gait(sim, SineGait((0.7, 0.7), (0.0, -phase)), 5.0)
+    assert fwd.displacement[0] < -0.03
+    assert back.displacement[0] > 0.03
+    # 1D gait: no sideways motion
+    assert abs(fwd.displacement[1]) < 1e-3 and abs(back.displacement[1]) < 1e-3
+    assert fwd.upright and back.upright
+
+
+@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
+def test_default_settings_match_stiff_reference(name):
+    """Crawl distance at the default settings within 10 % of a 0.5 ms, tight-tolerance run.
+
+    Short (3 s) gaits keep the test in budget; the benchmark repeats this with longer gaits.
+    """
+    morph = load_morphology(name)
+    fast = build_robot(morph, SimSettings())
+    ref = build_robot(morph, SimSettings.reference())
+    gaits = validation_gaits(name)
+    assert len(gaits) >= 4
+    for g in gaits:
+        a = run_gait(fast, g, 3.0)
+        b = run_gait(ref, g, 3.0)
+        assert b.distance > 0.003, f"{name} {g.name}: reference barely moves"
+        err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
+        assert err < 0.10, f"{name} {g.name}: {100 * err:.1f} % off the reference"

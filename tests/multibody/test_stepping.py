@@ -1,0 +1,136 @@
+"""The stepping API used by the co-simulation master; divergence detection; sensors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+from multibody import (
+    PotentiometerModel,
+    SettingsError,
+    SimSettings,
+    SimulationDiverged,
+    SineGait,
+    build_robot,
+    load_morphology,
+    run_gait,
+)
+from multibody._geometry import euler_angles_zyx
+
+
+@pytest.fixture(scope="module")
+def minibot():
+    return build_robot(load_morphology("minibot"))
+
+
+def test_reset_restarts_time_without_rebuilding_and_is_deterministic(minibot):
+    sim = minibot
+    mbs = sim._sys.mbs
+    g = SineGait((0.7, 0.7), (0.0, 2.0))
+    a = run_gait(sim, g, 1.0)
+    assert sim.time == pytest.approx(1.0)
+    sim.reset()
+    assert sim.time == 0.0
+    assert sim._sys.mbs is mbs
+    b = run_gait(sim, g, 1.0)
+    np.testing.assert_array_equal(a.displacement, b.displacement)
+
+
+def test_macro_steps_accumulate_exactly(minibot):
+    minibot.reset()
+    for _ in range(100):
+        minibot.advance(0.01)
+    assert minibot.time == pytest.approx(1.0, abs=1e-9)
+
+
+def test_reset_to_joint_configuration(minibot):
+    q0 = np.array([0.4, -0.3])
+    minibot.reset(q0)
+    s = minibot.read_sensors()
+    np.testing.assert_allclose(s.q, q0, atol=1e-9)
+    np.testing.assert_allclose(s.q_target, q0)
+    # placed on (not into) the ground
+    assert minibot.max_penetration() < 1e-6
+    minibot.advance(1.0)  # servos hold the pose
+    np.testing.assert_allclose(minibot.read_sensors().q, q0, atol=np.radians(3.0))
+    minibot.reset()
+
+
+def test_bad_arguments_raise_settings_error(minibot):
+    with pytest.raises(SettingsError, match=r"shape \(2,\)"):
+        minibot.set_targets([0.1, 0.2, 0.3])
+    with pytest.raises(SettingsError, match="finite"):
+        minibot.set_targets([np.nan, 0.0])
+    with pytest.raises(SettingsError, match="dt must be > 0"):
+        minibot.advance(0.0)
+    with pytest.raises(SettingsError, match="unknown preset"):
+        SimSettings(contact="mushy")
+    with pytest.raises(SettingsError, match="cof"):
+        SimSettings(cof=-1.0)
+
+
+def test_loops_reject_nonzero_reset():
+    sim = build_robot(load_morphology("yamor_tripod"))
+    with pytest.raises(SettingsError, match="closed kinematic loop") as exc:
+        sim.reset(np.full(sim.n_joints, 0.1))
+    assert "yamor_tripod" in str(exc.value)
+
+
+def test_exploding_velocity_is_reported_with_time_and_body():
+    sim = build_robot(load_morphology("minibot"), SimSettings(max_speed=0.05))
+    g = SineGait((0.7, 0.7), (0.0, 2.0))
+    with pytest.raises(SimulationDiverged) as exc:
+        run_gait(sim, g, 5.0)
+    err = exc.value
+    assert 0.0 < err.time < 5.0
+    assert err.body in sim.body_names
+    assert f"{err.time:.4f}" in str(err) and err.body in str(err)
+
+
+def test_sensors_shapes_and_signs(minibot):
+    minibot.reset()
+    minibot.set_targets([0.5, 0.0])
+    minibot.advance(0.5)
+    s = minibot.read_sensors()
+    assert s.q.shape == s.qd.shape == s.torque.shape == (2,)
+    assert s.marker_position.shape == (3,)
+    assert s.contact_forces.shape[1] == 3
+    # the contacts carry the robot's weight (2 x 0.055 kg) when at rest
+    assert s.contact_forces[:, 2].sum() == pytest.approx(0.11 * 9.81, rel=0.05)
+    # torque holds the head bent against gravity: q ~ target, within the dead band + sag
+    assert abs(s.q[0] - 0.5) < np.radians(3.0)
+    assert s.upright
+
+
+def test_potentiometer_noise_statistics():
+    model = PotentiometerModel(
+        gain=2.0, offset=0.1, sigma0=0.01, sigma_slope=0.02, sigma_edge=0.2, edge_start=1.5
+    )
+    rng = np.random.default_rng(1)
+    q = np.full(20000, 0.5)
+    r = model.read(q, rng)
+    assert r.mean() == pytest.approx(0.1 + 2.0 * 0.5, abs=1e-3)
+    assert r.std() == pytest.approx(0.01 + 0.02 * 0.5, rel=0.03)
+    edge = model.read(np.full(20000, 1.55), rng)
+    assert edge.std() == pytest.approx(0.2, rel=0.03)
+    with pytest.raises(SettingsError, match="Generator"):
+        model.read(q, 42)
+
+
+def test_sensors_potentiometer_uses_true_positions(minibot):
+    minibot.reset(np.array([0.2, -0.2]))
+    s = minibot.read_sensors()
+    r = s.potentiometer(PotentiometerModel(), np.random.default_rng(0))
+    np.testing.assert_allclose(r, s.q)
+    minibot.reset()
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(-3.1, 3.1), st.floats(-1.5, 1.5), st.floats(-3.1, 3.1))
+def test_heading_roll_pitch_match_scipy(yaw, pitch, roll):
+    rot = Rotation.from_euler("ZYX", [yaw, pitch, roll]).as_matrix()
+    y, p, r = euler_angles_zyx(rot)
+    assert (y, p, r) == pytest.approx((yaw, pitch, roll), abs=1e-9)
