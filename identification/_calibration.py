@@ -21,6 +21,15 @@ FORMAT_NAME = "loco-cosim.identification.calibration"
 FORMAT_VERSION = 1
 
 
+def _finite_or_none(value: float) -> float | None:
+    """JSON has no NaN/inf: write them as null."""
+    return float(value) if np.isfinite(value) else None
+
+
+def _float_or_nan(value: float | None) -> float:
+    return float("nan") if value is None else float(value)
+
+
 @dataclass(frozen=True, eq=False)
 class Calibration:
     """Potentiometer calibration of one or several servos plus the reading noise model.
@@ -179,14 +188,18 @@ class Calibration:
             "test_fraction": self.test_fraction,
             "train_rmse_deg": self.train_rmse_deg,
             "test_rmse_deg": self.test_rmse_deg,
-            "train_cost": self.train_cost,
-            "test_cost": self.test_cost,
+            "train_cost": _finite_or_none(self.train_cost),
+            "test_cost": _finite_or_none(self.test_cost),
             "noise_model": self.noise.to_dict(),
             "maps": {k: m.to_dict() for k, m in self.maps.items()},
             "servo_stats": self.servo_stats,
             "degree_selection": None
             if self.degree_selection is None
-            else asdict(self.degree_selection),
+            else {
+                "degree": self.degree_selection.degree,
+                "degrees": list(self.degree_selection.degrees),
+                "cv_rmse_deg": [_finite_or_none(v) for v in self.degree_selection.cv_rmse_deg],
+            },
             "heteroscedasticity": None
             if self.heteroscedasticity is None
             else asdict(self.heteroscedasticity),
@@ -197,7 +210,7 @@ class Calibration:
         """Write the calibration JSON file atomically."""
 
         def write(stream: IO[str]) -> None:
-            json.dump(self.to_dict(), stream, indent=2, allow_nan=True)
+            json.dump(self.to_dict(), stream, indent=2, allow_nan=False)
             stream.write("\n")
 
         return write_atomic(path, write)
@@ -223,7 +236,9 @@ class Calibration:
                 None
                 if sel is None
                 else DegreeSelection(
-                    int(sel["degree"]), tuple(sel["degrees"]), tuple(sel["cv_rmse_deg"])
+                    int(sel["degree"]),
+                    tuple(int(d) for d in sel["degrees"]),
+                    tuple(float("inf") if v is None else float(v) for v in sel["cv_rmse_deg"]),
                 )
             )
             key = "heteroscedasticity"
@@ -238,8 +253,8 @@ class Calibration:
                 test_fraction=float(data["test_fraction"]),
                 train_rmse_deg=float(data["train_rmse_deg"]),
                 test_rmse_deg=float(data["test_rmse_deg"]),
-                train_cost=float(data.get("train_cost", float("nan"))),
-                test_cost=float(data.get("test_cost", float("nan"))),
+                train_cost=_float_or_nan(data.get("train_cost")),
+                test_cost=_float_or_nan(data.get("test_cost")),
                 servo_stats=dict(data.get("servo_stats", {})),
                 degree_selection=selection,
                 heteroscedasticity=hetero,
