@@ -72,11 +72,13 @@ def test_bad_arguments_raise_settings_error(minibot):
         SimSettings(cof=-1.0)
 
 
-def test_loops_reject_nonzero_reset():
+def test_hub_robots_are_kinematic_trees_and_reset_to_any_pose():
+    # the inner CPG loop of the YaMoR tripod is a graph loop, not a kinematic one
     sim = build_robot(load_morphology("yamor_tripod"))
-    with pytest.raises(SettingsError, match="closed kinematic loop") as exc:
-        sim.reset(np.full(sim.n_joints, 0.1))
-    assert "yamor_tripod" in str(exc.value)
+    assert not sim.morphology.has_loops
+    q0 = np.linspace(-0.3, 0.3, sim.n_joints)
+    sim.reset(q0)
+    np.testing.assert_allclose(sim.read_sensors().q, q0, atol=1e-9)
 
 
 def test_exploding_velocity_is_reported_with_time_and_body():
