@@ -64,6 +64,18 @@ def best_of(fn, repeat: int) -> float:
     return min(times)
 
 
+def instance_step_us(c, p: np.ndarray, n: int = 20_000) -> float:
+    """Per-step cost (us) of the stateful runner a co-simulation master calls every 10 ms."""
+    inst = c.make_instance(p, ServoLimits(max_rate=6.0))
+    y = np.zeros(c.n_modules)
+    for _ in range(1000):
+        inst.step(0.01, y)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        inst.step(0.01, y)
+    return (time.perf_counter() - t0) / n * 1e6
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats and samples (< 1 min)")
@@ -96,6 +108,7 @@ def main() -> None:
         print(f"BENCH {name}_evals_per_s {ev_c:.0f}")
         print(f"BENCH {name}_speedup_vs_numpy {ev_c / ev_s:.1f}")
         print(f"BENCH {name}_speedup_vs_numpy_vectorised {ev_c / ev_v:.2f}")
+        print(f"BENCH {name}_instance_step_us {instance_step_us(c, ps[0]):.2f}")
     print(f"BENCH controllers_min_speedup_vs_numpy {min(speedups.values()):.1f}")
 
 

@@ -51,8 +51,10 @@ def _block(controller, n: int) -> ca.Function:
     lim = ca.SX.sym("lim", 2 * nm + 1)
     z, y = w[:nz], w[nz:]
     z_next, u = step(z, q, t, dt, y, lim)
-    # servo lag, exact ZOH: y+ = u + (y - u) a,  a = exp(-dt/tau)
-    y_next = u + (y - u) * a
+    # servo lag, exact ZOH: y+ = u + (y - u) a,  a = exp(-dt/tau); the decaying error is
+    # flushed to 0 below 1e-280 rad so it never runs through (slow) subnormal numbers
+    err = (y - u) * a
+    y_next = u + ca.if_else(ca.fabs(err) < 1e-280, 0, err)
     one = ca.Function("one", [w, q, t, dt, lim, a], [ca.vertcat(z_next, y_next), u, y])
     acc = one.mapaccum("acc", n, [0], [0])
     wm, qm = ca.MX.sym("w", nz + nm), ca.MX.sym("q", q.shape[0])
@@ -68,7 +70,7 @@ def _block(controller, n: int) -> ca.Function:
     )
 
 
-def population_function(controller, n: int, m: int, threads: int = 2) -> ca.Function:
+def population_function(controller, n: int, m: int, threads: int = 1) -> ca.Function:
     """Compiled block of ``n`` steps mapped over ``m`` members (cached on the controller)."""
     cache = controller.__dict__.setdefault("_population_cache", {})
     key = (n, m, threads)
@@ -93,7 +95,7 @@ def simulate_population(
     limits: ServoLimits | None = None,
     plant: ServoLag | None = None,
     chunk: int = 100,
-    threads: int = 2,
+    threads: int = 1,
 ) -> BatchResult:
     """Run every parameter set of ``params`` for ``n_steps`` control steps.
 

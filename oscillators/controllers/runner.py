@@ -103,7 +103,19 @@ class ControllerInstance:
         if not dt > 0:
             raise ControllerParameterError(f"step dt must be > 0 s, got {dt}")
         if measured is not None:
-            self._y[:] = measured
+            try:
+                self._y[:] = measured
+            except (ValueError, TypeError):
+                raise ControllerParameterError(
+                    f"measured positions must be {self._y.size} numbers (rad), one per module "
+                    f"{list(self.controller.modules)}, got {measured!r}"
+                ) from None
+            if not np.isfinite(self._y).all():
+                bad = [self.controller.modules[k] for k in np.flatnonzero(~np.isfinite(self._y))]
+                raise ControllerParameterError(
+                    f"measured positions of modules {bad} are not finite ({self._y.tolist()}); "
+                    "check the sensor or plant feeding this controller"
+                )
         self._t[0] = self._ticks * _TICK
         self._dt[0] = dt
         self._call()

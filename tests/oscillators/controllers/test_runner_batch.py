@@ -72,3 +72,23 @@ def test_rate_limit_starts_from_initial_position(controllers):
     )
     u = inst.step(0.01)
     assert u[3] == pytest.approx(0.51)
+
+
+def test_runner_rejects_bad_measurements(controllers):
+    c = controllers["neural"]
+    inst = c.make_instance()
+    with pytest.raises(ControllerParameterError, match=r"modules \['spine'\] are not finite"):
+        inst.step(0.01, [0.0, 0.0, np.nan, 0.0])
+    with pytest.raises(ControllerParameterError, match="4 numbers"):
+        inst.step(0.01, [0.0, 0.0])
+
+
+def test_servo_lag_error_never_goes_subnormal(controllers):
+    # a half-wave command (clamped at 0) lets the lag decay towards exactly 0 for 5 s:
+    # without the flush the error would pass through 1e-308 (subnormal, slow) on the way
+    c = controllers["sinusoidal"]
+    p = c.parameters({"f": 0.1, "A[head_l]": 1.0})
+    res = c.simulate(p, 1000, limits=ServoLimits(0.0, 1.0), plant=ServoLag(0.005))
+    y = res.measured[0, :, 0]
+    assert np.any(y == 0) and y.max() > 0.9
+    assert not np.any((y != 0) & (np.abs(y) < 1e-285))

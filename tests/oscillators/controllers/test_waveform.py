@@ -132,3 +132,33 @@ def test_symbolic_equals_numpy():
         ref = feature_waveform(ts, f)
         got = np.array([float(fn(x, f)) for x in ts])
         np.testing.assert_allclose(got, ref, atol=1e-12)
+
+
+_CTRL = []
+
+
+def _controller():
+    from oscillators.controllers import FeatureWaveformController
+
+    if not _CTRL:
+        _CTRL.append(FeatureWaveformController(2))
+    return _CTRL[0]
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_compiled_controller_period_and_range(seed):
+    c = _controller()
+    lo, hi = c.layout.bounds()
+    p = lo + (hi - lo) * np.random.default_rng(seed).random(len(lo))
+    p[0] = 0.5  # common period (s); joint periods 0.5 s and 1 s
+    p[c.layout.index("D[0]")], p[c.layout.index("D[1]")] = 1.0, 2.0
+    jp = c.joint_parameters(p)
+    u = c.simulate(p, 400).setpoints[0]
+    t = np.arange(400) * 0.01
+    for j in range(2):
+        np.testing.assert_allclose(u[:, j], np.clip(feature_waveform(t, jp[j]), -np.pi / 2,
+                                                     np.pi / 2), atol=1e-9)  # fmt: skip
+        d = jp[j, IDX["D"]]
+        k = round(d / 0.01)
+        np.testing.assert_allclose(u[k:, j], u[:-k, j], atol=1e-9)
