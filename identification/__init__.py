@@ -40,6 +40,7 @@ from identification._process_models import (
     constant_acceleration_model,
     constant_velocity_model,
     sinusoidal_model,
+    sinusoidal_offset_model,
     van_loan,
 )
 from identification._regression import (
@@ -134,6 +135,7 @@ __all__ = [
     "scaled_cost",
     "select_degree",
     "sinusoidal_model",
+    "sinusoidal_offset_model",
     "synthesize_sweeps",
     "synthesize_trace",
     "train_test_split",

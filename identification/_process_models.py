@@ -69,7 +69,8 @@ class ProcessModel:
     Attributes
     ----------
     name : str
-        ``"sinusoidal"``, ``"constant_velocity"`` or ``"constant_acceleration"``.
+        ``"sinusoidal"``, ``"sinusoidal_offset"``, ``"constant_velocity"`` or
+        ``"constant_acceleration"``.
     dt : float
         Time step (s).
     A : ndarray, shape (n, n)
@@ -88,6 +89,8 @@ class ProcessModel:
         ``c``: the state the model relaxes around (offset of a sinusoid; zeros otherwise).
     state_names : tuple of str
         Names and units of the states.
+    qc_offset : float
+        Spectral density of the offset random walk (deg^2/s), ``sinusoidal_offset`` only.
     """
 
     name: str
@@ -100,6 +103,7 @@ class ProcessModel:
     H: NDArray[np.float64]
     equilibrium: NDArray[np.float64]
     state_names: tuple[str, ...]
+    qc_offset: float = 0.0
 
     @property
     def dim_x(self) -> int:
@@ -108,16 +112,44 @@ class ProcessModel:
 
     def with_noise(self, qc: float) -> ProcessModel:
         """Same model with another process noise density ``qc``."""
-        return _build(self.name, self.A, self.G, qc, self.dt, self.equilibrium, self.state_names)
+        return _build(
+            self.name,
+            self.A,
+            self.G,
+            qc,
+            self.dt,
+            self.equilibrium,
+            self.state_names,
+            self.qc_offset,
+        )
+
+    @property
+    def qc_matrix(self) -> NDArray[np.float64]:
+        """Spectral density matrix of the noise inputs (columns of ``G``)."""
+        return np.diag([self.qc, self.qc_offset][: self.G.shape[1]])
 
 
-def _build(name, a, g, qc, dt, equilibrium, names) -> ProcessModel:
-    if not qc >= 0 or not np.isfinite(qc):
-        raise ModelError(f"process noise density must be finite and >= 0, got {qc}")
-    f, q = van_loan(a, g, [[qc]], dt)
+def _build(name, a, g, qc, dt, equilibrium, names, qc_offset=0.0) -> ProcessModel:
+    for value in (qc, qc_offset):
+        if not value >= 0 or not np.isfinite(value):
+            raise ModelError(f"process noise density must be finite and >= 0, got {value}")
+    densities = np.diag([qc, qc_offset][: g.shape[1]])
+    f, q = van_loan(a, g, densities, dt)
     h = np.zeros((1, a.shape[0]))
     h[0, 0] = 1.0
-    return ProcessModel(name, float(dt), a, g, float(qc), f, q, h, np.asarray(equilibrium), names)
+    return ProcessModel(
+        name,
+        float(dt),
+        a,
+        g,
+        float(qc),
+        f,
+        q,
+        h,
+        np.asarray(equilibrium),
+        names,
+        float(qc_offset),
+    )
 
 
 def sinusoidal_model(omega: float, qc: float, dt: float, offset: float = 0.0) -> ProcessModel:
@@ -147,6 +179,39 @@ def sinusoidal_model(omega: float, qc: float, dt: float, offset: float = 0.0) ->
     g = np.array([[0.0], [1.0]])
     names = ("position_deg", "velocity_deg_s")
     return _build("sinusoidal", a, g, qc, dt, np.array([offset, 0.0]), names)
+
+
+def sinusoidal_offset_model(
+    omega: float, qc: float, dt: float, qc_offset: float = 1e-3
+) -> ProcessModel:
+    """Sinusoidal model whose offset is a third, slowly drifting state.
+
+    ``p' = v``, ``v' = -omega^2 (p - b) + w_v``, ``b' = w_b``: the oscillation centre ``b`` is
+    estimated instead of given (the thesis's controller offset, eq. 5.7).
+
+    Parameters
+    ----------
+    omega : float
+        Angular frequency of the controller (rad/s).
+    qc : float
+        Spectral density of the velocity noise (deg^2/s^3).
+    dt : float
+        Time step (s).
+    qc_offset : float
+        Spectral density of the offset random walk (deg^2/s).
+
+    Returns
+    -------
+    ProcessModel
+        States (position deg, velocity deg/s, offset deg).
+    """
+    if omega <= 0:
+        raise ModelError(f"omega must be > 0 rad/s, got {omega}")
+    w2 = omega**2
+    a = np.array([[0.0, 1.0, 0.0], [-w2, 0.0, w2], [0.0, 0.0, 0.0]])
+    g = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    names = ("position_deg", "velocity_deg_s", "offset_deg")
+    return _build("sinusoidal_offset", a, g, qc, dt, np.zeros(3), names, qc_offset)
 
 
 def constant_velocity_model(qc: float, dt: float) -> ProcessModel:

@@ -15,12 +15,13 @@ from identification._process_models import (
     constant_acceleration_model,
     constant_velocity_model,
     sinusoidal_model,
+    sinusoidal_offset_model,
 )
 from identification._trace import TraceData
 from identification._tuning import TuningResult, dominant_frequency, tune_noise
 from identification.errors import IdentificationError, ModelError
 
-MODELS = ("sinusoidal", "constant_velocity", "constant_acceleration")
+MODELS = ("sinusoidal", "sinusoidal_offset", "constant_velocity", "constant_acceleration")
 
 
 @dataclass(frozen=True)
@@ -29,8 +30,8 @@ class TraceFilterConfig:
 
     Parameters
     ----------
-    model : {"sinusoidal", "constant_velocity", "constant_acceleration"}
-        Process model.
+    model : {"sinusoidal", "sinusoidal_offset", "constant_velocity", "constant_acceleration"}
+        Process model (``sinusoidal_offset`` estimates the offset as a state).
     frequency_hz : float or None
         Controller frequency (Hz) of the sinusoidal model; None estimates it from the trace.
     offset_deg : float or None
@@ -38,6 +39,8 @@ class TraceFilterConfig:
     qc : float
         Process noise density (deg^2/s^3, or deg^2/s^5 for constant acceleration); the start
         value when tuning.
+    qc_offset : float
+        Offset random-walk density of ``sinusoidal_offset`` (deg^2/s); not tuned.
     tune : bool
         Tune ``qc`` and a scale on R by maximum innovation likelihood.
     servo : str or None
@@ -52,6 +55,7 @@ class TraceFilterConfig:
     frequency_hz: float | None = None
     offset_deg: float | None = None
     qc: float = 1.0
+    qc_offset: float = 1e-3
     tune: bool = True
     servo: str | None = None
     burn_in: int = 10
@@ -148,6 +152,9 @@ def filter_trace(
         frequency = config.frequency_hz or dominant_frequency(trace.time_s, z)
         offset = float(np.mean(z)) if config.offset_deg is None else config.offset_deg
         model = sinusoidal_model(2.0 * np.pi * frequency, config.qc, dt, offset)
+    elif config.model == "sinusoidal_offset":
+        frequency = config.frequency_hz or dominant_frequency(trace.time_s, z)
+        model = sinusoidal_offset_model(2.0 * np.pi * frequency, config.qc, dt, config.qc_offset)
     elif config.model == "constant_velocity":
         model = constant_velocity_model(config.qc, dt)
     else:

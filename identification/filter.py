@@ -3,8 +3,8 @@
 Usage::
 
     python -m identification.filter trace.csv --calibration calibration.json
-        [-o filtered.csv] [--plot nis.png] [--model sinusoidal|constant_velocity|
-        constant_acceleration] [--frequency HZ] [--offset DEG] [--qc Q] [--no-tune]
+        [-o filtered.csv] [--plot nis.png] [--model sinusoidal|sinusoidal_offset|
+        constant_velocity|constant_acceleration] [--frequency HZ] [--offset DEG] [--qc Q] [--no-tune]
         [--servo ID]
 
 The trace CSV has the columns ``time_s, reading[, servo][, angle_deg]``. Writes a CSV with

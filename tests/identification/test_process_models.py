@@ -8,6 +8,7 @@ from identification import (
     constant_acceleration_model,
     constant_velocity_model,
     sinusoidal_model,
+    sinusoidal_offset_model,
     van_loan,
 )
 
@@ -35,11 +36,12 @@ def integrate_reference(a, g, qc, dt):
         sinusoidal_model(np.pi, 10.0, 0.5),
         constant_velocity_model(2.0, 0.1),
         constant_acceleration_model(0.5, 0.2),
+        sinusoidal_offset_model(3.0, 2.0, 0.05, qc_offset=0.5),
     ],
-    ids=["sin-fast", "sin-long-step", "cv", "ca"],
+    ids=["sin-fast", "sin-long-step", "cv", "ca", "sin-offset"],
 )
 def test_exact_discretisation_matches_tiny_step_integration(model):
-    phi, q = integrate_reference(model.A, model.G, model.qc, model.dt)
+    phi, q = integrate_reference(model.A, model.G, model.qc_matrix, model.dt)
     np.testing.assert_allclose(model.F, phi, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(model.Q, q, rtol=1e-8, atol=1e-13)
 
@@ -92,3 +94,14 @@ def test_with_noise_and_validation():
         constant_velocity_model(-1.0, 0.02)
     with pytest.raises(ModelError):
         van_loan(np.eye(2), np.ones((2, 1)), [[1.0]], 0.0)
+
+
+def test_offset_model_reduces_to_sinusoidal_without_offset_noise():
+    w, qc, dt = 2.0, 3.0, 0.04
+    three = sinusoidal_offset_model(w, qc, dt, qc_offset=0.0)
+    two = sinusoidal_model(w, qc, dt)
+    np.testing.assert_allclose(three.F[:2, :2], two.F, atol=1e-14)
+    np.testing.assert_allclose(three.Q[:2, :2], two.Q, rtol=1e-10)
+    # a constant offset b: p - b oscillates, so F maps [b, 0, b] to itself
+    np.testing.assert_allclose(three.F @ [5.0, 0.0, 5.0], [5.0, 0.0, 5.0], atol=1e-12)
+    assert three.with_noise(7.0).qc_offset == 0.0

@@ -4,6 +4,7 @@ import pytest
 from identification import (
     CalibrationFileError,
     IdentificationError,
+    SineMotion,
     TraceData,
     TraceFilterConfig,
     filter_trace,
@@ -51,6 +52,16 @@ def test_filter_trace_on_synthetic_data(calibration):
     assert filt < 0.3 * raw and smooth < filt
     assert result.nis.consistent
     assert 0.5 < result.r_scale < 2.0  # the calibration's noise model fits the trace
+
+
+def test_offset_model_estimates_an_unknown_offset(calibration):
+    trace = synthesize_trace(SineMotion(30.0, 0.5, 0.0, 60.0), duration_s=8.0, seed=6)
+    result = filter_trace(trace, calibration, TraceFilterConfig(model="sinusoidal_offset"))
+    assert result.filtered.x_post[-1, 2] == pytest.approx(60.0, abs=2.0)
+    raw = np.sqrt(np.mean((result.raw_angle_deg - trace.angle_deg) ** 2))
+    filt = np.sqrt(np.mean((result.filtered.position[100:] - trace.angle_deg[100:]) ** 2))
+    assert filt < 0.35 * raw
+    assert result.nis.consistent
 
 
 def test_filter_trace_rejects_bad_input(calibration):
