@@ -4,8 +4,8 @@ Usage::
 
     python -m identification.filter trace.csv --calibration calibration.json
         [-o filtered.csv] [--plot nis.png] [--model sinusoidal|sinusoidal_offset|
-        constant_velocity|constant_acceleration] [--frequency HZ] [--offset DEG] [--qc Q] [--no-tune]
-        [--servo ID]
+        constant_velocity|constant_acceleration] [--frequency HZ] [--offset DEG] [--qc Q]
+        [--no-tune] [--servo ID]
 
 The trace CSV has the columns ``time_s, reading[, servo][, angle_deg]``. Writes a CSV with
 ``time_s, reading, raw_angle_deg, filtered_angle_deg, filtered_velocity_deg_s,
