@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ._checks import finite_vector
 from .compile import CompileOptions
 from .errors import ParameterError
 from .graph import CouplingGraph
@@ -278,15 +279,7 @@ class CpgNetwork:
 
     def check_parameters(self, p: np.ndarray, where: str = "parameter vector") -> np.ndarray:
         """Validate a parameter vector's shape and values; return it as a float array."""
-        arr = np.asarray(p, dtype=float)
-        if arr.shape != (self.n_params,):
-            raise ParameterError(
-                f"{where} must have shape ({self.n_params},) for this {self.n}-oscillator "
-                f"network, got {arr.shape}"
-            )
-        if not np.all(np.isfinite(arr)):
-            bad = np.flatnonzero(~np.isfinite(arr)).tolist()
-            raise ParameterError(f"{where} has non-finite entries at positions {bad}")
+        arr = finite_vector(p, self.n_params, where, f"for this {self.n}-oscillator network")
         n, e = self.n, self.layout.n_edges
         if np.any(arr[n : 2 * n] < 0):
             raise ParameterError(f"{where}: amplitudes R_i must be >= 0, got {arr[n : 2 * n]}")
@@ -323,15 +316,7 @@ class CpgNetwork:
 
     def check_state(self, x0: np.ndarray, where: str = "initial state") -> np.ndarray:
         """Validate a state vector's shape and finiteness."""
-        arr = np.asarray(x0, dtype=float)
-        if arr.shape != (5 * self.n,):
-            raise ParameterError(
-                f"{where} must have shape ({5 * self.n},) (5 states x {self.n} oscillators), "
-                f"got {arr.shape}"
-            )
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{where} has non-finite entries")
-        return arr
+        return finite_vector(x0, 5 * self.n, where, f"5 states x {self.n} oscillators")
 
     @staticmethod
     def split_state(states: np.ndarray) -> dict[str, np.ndarray]:

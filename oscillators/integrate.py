@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from ._checks import finite_vector
 from .compile import BufferedCall, CompileOptions, compile_function
 from .errors import ParameterError
 
@@ -211,11 +212,13 @@ class Simulator:
         states
             Also return the full state at every time.
         """
-        x0 = _vector(x0, self.n_x, "x0")
-        p = _vector(p, self.n_p, "p")
+        x0 = finite_vector(x0, self.n_x, "x0")
+        p = finite_vector(p, self.n_p, "p")
         if n_steps < 0:
             raise ParameterError(f"n_steps must be >= 0, got {n_steps}")
-        changes = sorted((int(k), _vector(v, self.n_p, f"schedule[{k}]")) for k, v in schedule)
+        changes = sorted(
+            (int(k), finite_vector(v, self.n_p, f"schedule[{k}]")) for k, v in schedule
+        )
         n_out = self.n_x if states else self.n_y
         ys = np.empty((n_steps + 1, n_out))
         ys[0] = x0 if states else self._y0(x0)
@@ -292,15 +295,6 @@ class Simulator:
             x = buf.outputs[0].reshape(m, self.n_x).T
             out[:, k + 1 : k + 1 + n] = buf.outputs[1].reshape(m, n, self.n_y)
         return out
-
-
-def _vector(v: object, n: int, name: str) -> np.ndarray:
-    arr = np.asarray(v, dtype=float).ravel() if np.ndim(v) <= 1 else np.asarray(v, dtype=float)
-    if arr.shape != (n,):
-        raise ParameterError(f"{name} must have shape ({n},), got {np.shape(v)}")
-    if not np.all(np.isfinite(arr)):
-        raise ParameterError(f"{name} has non-finite entries: {arr.tolist()}")
-    return arr
 
 
 def reference_solution(

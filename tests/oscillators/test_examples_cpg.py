@@ -1,28 +1,12 @@
 """The CPG examples run in short mode and write what they promise."""
 
-import importlib.util
 import json
-import sys
-from pathlib import Path
 
 import pytest
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
-
-def _load(name):
-    sys.path.insert(0, str(EXAMPLES))
-    try:
-        spec = importlib.util.spec_from_file_location(name.replace(".py", ""), EXAMPLES / name)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        return mod
-    finally:
-        sys.path.remove(str(EXAMPLES))
-
-
-def test_fig4_limit_cycle(tmp_path):
-    s = _load("01_cpg_limit_cycle.py").run(tmp_path, short=True)
+def test_fig4_limit_cycle(tmp_path, load_example):
+    s = load_example("01_cpg_limit_cycle.py").run(tmp_path, short=True)
     assert (tmp_path / "fig4_limit_cycle.png").stat().st_size > 10_000
     assert json.loads((tmp_path / "fig4_summary.json").read_text())["period_s"] == pytest.approx(4)
     assert 0 < s["cycles_to_converge_from_random_start"] < 3
@@ -30,8 +14,8 @@ def test_fig4_limit_cycle(tmp_path):
     assert s["floquet_trivial_error"] < 1e-8
 
 
-def test_fig6_fig7_abrupt_changes(tmp_path):
-    s = _load("02_cpg_abrupt_changes.py").run(tmp_path, short=True)
+def test_fig6_fig7_abrupt_changes(tmp_path, load_example):
+    s = load_example("02_cpg_abrupt_changes.py").run(tmp_path, short=True)
     for f in ("fig6_fast.png", "fig7_slow.png", "fig6_fig7_summary.json"):
         assert (tmp_path / f).exists()
     fast, slow = s["fig6_fast"], s["fig7_slow"]
