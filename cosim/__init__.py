@@ -4,6 +4,8 @@ Components (controllers, plants, FMUs, Python callables) follow the contract of
 :class:`Component`; a :class:`Master` steps them on an integer-tick clock and moves values
 over :class:`LinkSettings`-configured links with communication period, delay, jitter, loss
 and outages, and the paper's between-message policies (zero, hold, extrapolate).
+
+FMUs: :mod:`cosim.fmu` (import any co-simulation FMU, export compiled controllers).
 """
 
 from .adapters import (
