@@ -1,6 +1,7 @@
 """Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
 
 from multibody._gaits import GaitResult, SineGait, run_gait, validation_gaits
+from multibody._icf import IcfResult, icf_experiment
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
@@ -15,6 +16,7 @@ __all__ = [
     "ContactSettings",
     "FUTABA_S3003",
     "GaitResult",
+    "IcfResult",
     "Morphology",
     "MorphologyError",
     "MultibodyError",
@@ -32,6 +34,7 @@ __all__ = [
     "YAMOR_SERVO",
     "build_robot",
     "builtin_morphologies",
+    "icf_experiment",
     "load_morphology",
     "parse_morphology",
     "run_gait",

@@ -243,7 +243,7 @@ def hinged_module(
 def y1_module(
     edge: float = 0.052,
     mass: float = 0.055,
-    servo_side_fraction: float = 0.6,
+    servo_side_fraction: float = 0.8,
     servo: ServoSpec = FUTABA_S3003,
 ) -> PartType:
     """Y1 module: a cube of two U-shaped halves joined by one hinge (thesis).
@@ -255,7 +255,8 @@ def y1_module(
     mass : float
         Module mass, kg ((R) 0.05-0.06 kg).
     servo_side_fraction : float
-        Share of the mass in half ``a`` that holds the servo (R).
+        Share of the mass in half ``a`` that holds the servo (R): the S3003 weighs 37 g
+        (datasheet), plus half of the printed body, gives about 0.8 of 55 g.
     servo : ServoSpec
         Hinge servo (Futaba S3003 by default).
 

@@ -9,7 +9,7 @@ import pytest
 
 from multibody import ContactSettings, SimSettings, build_robot, parse_morphology
 
-EDGE, MASS, FRAC = 0.052, 0.055, 0.6
+EDGE, MASS, FRAC = 0.052, 0.055, 0.8
 
 
 def _one_module(servo: dict):

@@ -52,7 +52,7 @@ def test_step_response_respects_speed_and_torque_limits():
 
 def test_heavy_load_is_torque_limited():
     """A half too heavy to lift (0.5 N m of gravity torque): the torque saturates at stall."""
-    heavy = 0.5 / (9.81 * 0.013) / 0.4  # module mass whose free half weighs 0.5 N m at 13 mm
+    heavy = 0.5 / (9.81 * 0.013) / 0.2  # module mass whose free half weighs 0.5 N m at 13 mm
     sim = build_robot(
         _module(load_mass=heavy),
         SimSettings(fixed_parts=("m",), contact=ContactSettings(corners="none")),

@@ -1,0 +1,115 @@
+"""Thesis 3.3.1, Tables 3.20-3.22: Intra-Configuration Force in the Tripod.
+
+Modules M1 and M2 oscillate (amplitude pi/4, 1 Hz) in phase, in anti-phase, and with phase
+differences 0..180 deg in 30 deg steps while M3 is held at 0; one module alone oscillating while
+two are held; and the in-phase case over a sweep of the ground's coefficient of friction.
+Writes ``icf_tripod_cases.csv``, ``icf_tripod_phase.csv``, ``icf_tripod_cof.csv``, three PNG bar
+charts and ``icf_tripod_summary.json``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+from _common import cli, save_json
+
+from multibody import SimSettings, build_robot, icf_experiment, load_morphology
+
+
+def _helpers():
+    path = Path(__file__).with_name("20_multibody_icf_minibot.py")
+    spec = importlib.util.spec_from_file_location("_icf_minibot", path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("_icf_minibot", mod)
+    spec.loader.exec_module(mod)
+    return mod.write_rows_csv, mod.bar_chart
+
+
+def run(out_dir: Path, short: bool = False) -> dict:
+    """Run the Tripod ICF experiments; write CSV + PNG + JSON; return the summary."""
+    write_rows_csv, bar_chart = _helpers()
+    out_dir = Path(out_dir)
+    duration = 4.0 if short else 20.0
+    a = math.pi / 4
+    morph = load_morphology("tripod")
+    sim = build_robot(morph)
+    cases = {
+        "in phase": icf_experiment(sim, {"m1": a, "m2": a}, duration=duration),
+        "anti-phase": icf_experiment(sim, {"m1": a, "m2": a}, {"m2": math.pi}, duration=duration),
+        "M1 alone": icf_experiment(sim, {"m1": a}, duration=duration),
+    }
+    rows = []
+    for label, r in cases.items():
+        for name, m, s in zip(r.held, r.mean_deg, r.sd_deg, strict=True):
+            rows.append([label, name, m, s])
+    write_rows_csv(out_dir / "icf_tripod_cases.csv", ["case", "held", "mean_deg", "sd_deg"], rows)
+    m3 = [
+        (label, r.mean_deg[r.held.index("m3")], r.sd_deg[r.held.index("m3")])
+        for label, r in cases.items()
+    ]
+    bar_chart(
+        [x[0] for x in m3],
+        [x[1] for x in m3],
+        [x[2] for x in m3],
+        "Tripod ICF on M3",
+        out_dir / "icf_tripod_cases.png",
+    )
+
+    phases = (0, 90, 180) if short else (0, 30, 60, 90, 120, 150, 180)
+    sweep = [
+        (p, icf_experiment(sim, {"m1": a, "m2": a}, {"m2": math.radians(p)}, duration=duration))
+        for p in phases
+    ]
+    prow = [[p, r.mean_deg[0], r.sd_deg[0]] for p, r in sweep]
+    write_rows_csv(
+        out_dir / "icf_tripod_phase.csv", ["phase_deg", "m3_mean_deg", "m3_sd_deg"], prow
+    )
+    bar_chart(
+        [f"{p} deg" for p, *_ in prow],
+        [r[1] for r in prow],
+        [r[2] for r in prow],
+        "Tripod ICF on M3 vs phase difference M1-M2",
+        out_dir / "icf_tripod_phase.png",
+    )
+
+    cofs = (0.2, 0.8) if short else (0.2, 0.4, 0.6, 0.8, 1.0, 1.2)
+    crow = []
+    for c in cofs:
+        r = icf_experiment(
+            build_robot(morph, SimSettings(cof=c)), {"m1": a, "m2": a}, duration=duration
+        )
+        crow.append([c, r.mean_deg[0], r.sd_deg[0]])
+    write_rows_csv(out_dir / "icf_tripod_cof.csv", ["cof", "m3_mean_deg", "m3_sd_deg"], crow)
+    bar_chart(
+        [f"COF {c}" for c, *_ in crow],
+        [r[1] for r in crow],
+        [r[2] for r in crow],
+        "Tripod ICF on M3 vs friction (in phase)",
+        out_dir / "icf_tripod_cof.png",
+    )
+
+    import numpy as np
+
+    summary = {
+        "duration_s": duration,
+        "m3_sd_in_phase_deg": m3[0][2],
+        "m3_sd_anti_phase_deg": m3[1][2],
+        "m3_mean_in_phase_deg": m3[0][1],
+        "m3_mean_anti_phase_deg": m3[1][1],
+        "phase_sweep": {str(p): {"mean_deg": m, "sd_deg": s} for p, m, s in prow},
+        "cof_sweep": {str(c): {"mean_deg": m, "sd_deg": s} for c, m, s in crow},
+        "cof_sd_correlation": float(np.corrcoef([r[0] for r in crow], [r[2] for r in crow])[0, 1]),
+    }
+    save_json(out_dir / "icf_tripod_summary.json", summary)
+    return summary
+
+
+def main() -> None:
+    cli(run, __doc__.splitlines()[0])
+
+
+if __name__ == "__main__":
+    main()
