@@ -27,7 +27,8 @@ class CalibrationConfig:
     Parameters
     ----------
     degree : int or None
-        Polynomial degree (thesis: 4); None chooses it by cross-validation on the training set.
+        Polynomial degree (thesis: 4); None chooses it by cross-validation on the training set
+        (pooled over servos; one degree for every map).
     candidate_degrees : tuple of int
         Degrees tried when ``degree`` is None.
     cv_folds : int

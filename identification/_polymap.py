@@ -102,7 +102,7 @@ class PolynomialMap:
 
     def reading_to_angle(
         self, reading: ArrayLike, direction: ArrayLike | None = None, *, extrapolate: bool = True
-    ):
+    ) -> NDArray[np.float64] | float:
         """Angle (deg) from reading (counts); ``direction`` ``"up"``/``"down"``/None.
 
         With ``extrapolate=False`` a reading outside the working range raises
@@ -126,7 +126,7 @@ class PolynomialMap:
 
     def angle_to_reading(
         self, angle_deg: ArrayLike, direction: ArrayLike | None = None, *, extrapolate: bool = True
-    ):
+    ) -> NDArray[np.float64] | float:
         """Reading (counts) whose calibrated angle is ``angle_deg`` (deg); needs monotonicity.
 
         Solved by vectorised bisection inside the working range (to 1e-10 counts) and in closed

@@ -132,7 +132,7 @@ def tune_noise(
     if np.isfinite(z).sum() < 10:
         raise FitError("need at least 10 finite measurements to tune the noise")
 
-    def r_of(scale: float):
+    def r_of(scale: float) -> float | Callable[[float], float]:
         if callable(r_base):
             return lambda p: scale * float(np.asarray(r_base(p)))
         return scale * float(r_base)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
 from scipy import stats
 
 from identification._atomic import save_figure_atomic
@@ -57,7 +58,9 @@ def plot_calibration(data: SweepData, calibration: Calibration, path: str | Path
     return save_figure_atomic(fig, path)
 
 
-def plot_filter(result: TraceFilterResult, path: str | Path, truth_deg=None) -> Path:
+def plot_filter(
+    result: TraceFilterResult, path: str | Path, truth_deg: ArrayLike | None = None
+) -> Path:
     """Write a PNG: raw, filtered and smoothed angles, and the NIS with its chi-square band.
 
     Parameters
