@@ -151,6 +151,7 @@ class PolynomialMap:
         out = 0.5 * (a + b)
         out = np.where(sign * (target - s_lo) < 0, lo + (target - s_lo) / self.slope(lo), out)
         out = np.where(sign * (target - s_hi) > 0, hi + (target - s_hi) / self.slope(hi), out)
+        out = np.where(np.isfinite(target), out, np.nan)  # NaN in, NaN out
         return float(out) if np.ndim(out) == 0 else out
 
     def check_monotonic(self) -> MonotonicityReport:

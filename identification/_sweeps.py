@@ -168,7 +168,7 @@ def read_sweeps_csv(path: str | Path) -> SweepData:
     path = Path(path)
     if not path.is_file():
         raise CalibrationFileError(path, "file not found; check the path")
-    with path.open(newline="", encoding="utf-8") as stream:
+    with path.open(newline="", encoding="utf-8-sig") as stream:
         reader = csv.reader(stream)
         header = next((r for r in reader if r and not _is_comment(r)), None)
         if header is None:

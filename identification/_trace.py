@@ -89,7 +89,7 @@ def read_trace_csv(path: str | Path) -> TraceData:
     path = Path(path)
     if not path.is_file():
         raise CalibrationFileError(path, "file not found; check the path")
-    with path.open(newline="", encoding="utf-8") as stream:
+    with path.open(newline="", encoding="utf-8-sig") as stream:
         reader = csv.reader(stream)
         header = next((r for r in reader if r and not r[0].lstrip().startswith("#")), None)
         if header is None:

@@ -55,6 +55,12 @@ def report(calibration: Calibration) -> str:
         f"noise model ({noise.kind}, counts vs {noise.variable}): coefficients "
         + ", ".join(f"{c:.5g}" for c in noise.coefficients),
     ]
+    if calibration.pooled:
+        weights = calibration.maps["pooled"].unscaled_coefficients
+        lines.append(
+            f"weights w0..w{len(weights) - 1} of S = sum w_k P^k (thesis eq. 5.1): "
+            + ", ".join(f"{w:.6g}" for w in weights)
+        )
     het = calibration.heteroscedasticity
     if het is not None:
         lines.append(

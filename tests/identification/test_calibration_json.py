@@ -43,6 +43,12 @@ def test_scalars_arrays_and_inverse(calibration):
     )
 
 
+def test_nan_in_nan_out(calibration):
+    out = calibration.angle_to_reading(np.array([90.0, np.nan]))
+    assert np.isfinite(out[0]) and np.isnan(out[1])
+    assert np.isnan(calibration.reading_to_angle(np.nan))
+
+
 def test_measurement_sd_matches_finite_difference(calibration):
     angle = np.array([10.0, 90.0, 170.0])
     reading = calibration.angle_to_reading(angle)

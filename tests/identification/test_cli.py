@@ -132,3 +132,42 @@ def test_module_entry_point(workdir):
     )
     assert result.returncode == 0, result.stderr
     assert "wrote" in result.stdout and (workdir / "sub.json").is_file()
+
+
+def test_synth_and_filter_entry_points(tmp_path):
+    def run(*args):
+        return subprocess.run(
+            [sys.executable, "-m", *args], capture_output=True, text=True, timeout=120, check=False
+        )
+
+    done = run(
+        "identification.synth",
+        "-o",
+        str(tmp_path / "s.csv"),
+        "--trace",
+        str(tmp_path / "t.csv"),
+        "--sweeps",
+        "1",
+        "--duration",
+        "3",
+    )
+    assert done.returncode == 0, done.stderr
+    done = run(
+        "identification.calibrate",
+        str(tmp_path / "s.csv"),
+        "-o",
+        str(tmp_path / "c.json"),
+        "--no-plot",
+    )
+    assert done.returncode == 0, done.stderr
+    assert "weights w0..w4" in done.stdout
+    done = run(
+        "identification.filter",
+        str(tmp_path / "t.csv"),
+        "--calibration",
+        str(tmp_path / "c.json"),
+        "--model",
+        "sinusoidal_offset",
+    )
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "t_filtered.csv").is_file() and (tmp_path / "t_filtered.png").is_file()

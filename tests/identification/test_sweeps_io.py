@@ -71,6 +71,12 @@ def test_malformed_rows_name_file_row_column(tmp_path, body, row, column, fragme
     assert fragment in message
 
 
+def test_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.csv"
+    path.write_bytes(("\ufeff" + HEADER + "0,up,0,70,0\n").encode("utf-8"))
+    assert read_sweeps_csv(path).reading.tolist() == [70.0]
+
+
 def test_row_numbers_count_comment_lines(tmp_path):
     path = write(tmp_path, "# c\n" + HEADER + "# c\n0,up,0,x,0\n")
     with pytest.raises(CalibrationFileError) as info:
