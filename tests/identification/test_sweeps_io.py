@@ -145,3 +145,23 @@ def test_round_trip_property(tmp_path_factory, readings, servo, up):
     np.testing.assert_allclose(back.reading, data.reading, rtol=1e-5, atol=1e-3)
     np.testing.assert_array_equal(back.servo, data.servo)
     assert all(math.isfinite(v) for v in back.angle_deg)
+
+
+cell = st.one_of(
+    st.sampled_from(["0", "1", "up", "down", "nan", "", "1e3", "-5", "x", '"q"', "inf"]),
+    st.text(max_size=4),
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(rows=st.lists(st.lists(cell, min_size=0, max_size=6), max_size=6))
+def test_parser_raises_only_calibration_file_errors(tmp_path_factory, rows):
+    text = HEADER + "\n".join(",".join(r) for r in rows) + "\n"
+    path = tmp_path_factory.mktemp("fuzz") / "s.csv"
+    path.write_text(text, encoding="utf-8", errors="surrogatepass")
+    try:
+        data = read_sweeps_csv(path)
+    except CalibrationFileError as err:
+        assert str(path) in str(err)
+    else:
+        assert np.all(np.isfinite(data.reading)) and len(data) >= 1

@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from identification import (
     CalibrationFileError,
@@ -75,3 +77,17 @@ def test_filter_trace_rejects_bad_input(calibration):
         filter_trace(mixed, calibration, TraceFilterConfig(tune=False))
     with pytest.raises(IdentificationError):
         TraceFilterConfig(model="unknown")
+
+
+@settings(max_examples=100, deadline=None)
+@given(rows=st.lists(st.lists(st.text(max_size=5), min_size=0, max_size=3), max_size=6))
+def test_trace_parser_raises_only_calibration_file_errors(tmp_path_factory, rows):
+    text = "time_s,reading\n" + "\n".join(",".join(r) for r in rows) + "\n"
+    path = tmp_path_factory.mktemp("fuzz") / "t.csv"
+    path.write_text(text, encoding="utf-8", errors="surrogatepass")
+    try:
+        trace = read_trace_csv(path)
+    except CalibrationFileError as err:
+        assert str(path) in str(err)
+    else:
+        assert np.all(np.diff(trace.time_s) > 0)
