@@ -84,6 +84,9 @@ class TuningResult:
         Optimiser status.
     message : str
         Optimiser message.
+    at_bound : bool
+        A factor ended on a search bound (e.g. ``qc`` at the lower bound: the data are
+        consistent with no process noise, a pure sinusoid).
     """
 
     model: ProcessModel
@@ -92,6 +95,7 @@ class TuningResult:
     log_likelihood: float
     success: bool
     message: str
+    at_bound: bool = False
 
     def measurement_variance(self, base: float | Callable) -> float | Callable:
         """The tuned measurement variance: ``r_scale * base`` (constant or callable)."""
@@ -155,8 +159,17 @@ def tune_noise(
     best.x = np.clip(best.x, *bounds_log10)
     qc = float(10.0 ** best.x[0])
     scale = float(10.0 ** best.x[1]) if tune_r else 1.0
+    at_bound = bool(
+        np.any(np.isclose(best.x, bounds_log10[0]) | np.isclose(best.x, bounds_log10[1]))
+    )
     return TuningResult(
-        model.with_noise(qc), qc, scale, -float(best.fun), bool(best.success), str(best.message)
+        model.with_noise(qc),
+        qc,
+        scale,
+        -float(best.fun),
+        bool(best.success),
+        str(best.message),
+        at_bound,
     )
 
 

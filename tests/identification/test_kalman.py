@@ -146,6 +146,14 @@ def test_tuning_recovers_noise_levels(rng):
     assert tuned.r_scale == pytest.approx(16.0, rel=0.15)
     assert 200.0 / 2 < tuned.qc < 200.0 * 2
     assert tuned.log_likelihood >= run_filter(truth, z, 16.0).log_likelihood - 1e-6
+    assert not tuned.at_bound
+
+
+def test_tuning_flags_a_search_bound(rng):
+    truth = sinusoidal_model(OMEGA, 200.0, DT, offset=OFFSET)
+    _, z = simulate(truth, 600, 16.0, rng, [OFFSET, 0.0])
+    tuned = tune_noise(truth.with_noise(1.0), z, 16.0, bounds_log10=(-8.0, 1.0))
+    assert tuned.at_bound and tuned.qc == pytest.approx(10.0)
 
 
 @pytest.mark.parametrize("factory", [constant_velocity_model, constant_acceleration_model])
