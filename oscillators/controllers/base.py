@@ -71,6 +71,8 @@ class Controller:
     kind: str = "controller"
     #: Whether the controller reads the measured actuator positions.
     closed_loop: bool = False
+    #: Symbol type of ``prepare`` (MX keeps mapped sub-functions out of line).
+    _prepare_symbol = ca.SX
 
     def __init__(
         self,
@@ -141,7 +143,7 @@ class Controller:
         g = p[: self._n_global]
         rest = p[self._n_global :]
         if self._n_module == 0:
-            return g, ca.SX(0, self.n_modules)
+            return g, type(p)(0, self.n_modules)
         mat = ca.reshape(rest, self._n_module, -1)
         if self.homogeneous:
             mat = ca.repmat(mat, 1, self.n_modules)
@@ -155,7 +157,7 @@ class Controller:
     @cached_property
     def prepare_function(self) -> ca.Function:
         """Symbolic ``prepare(p) -> q``."""
-        p = ca.SX.sym("p", self.n_params)
+        p = self._prepare_symbol.sym("p", self.n_params)
         return ca.Function(f"{self.kind}_prep", [p], [self._expand(p)], ["p"], ["q"])
 
     @cached_property

@@ -8,11 +8,9 @@ Per module ``i``::
 with a common fundamental ``w`` (rad/s); ``K = 1`` (ffc) or ``2`` (tfc). ``phi_i`` bounds
 ``f_i / phi_i`` to [-1, 1] by the crest and trough over one period (R: dividing by the
 larger magnitude keeps ``a0`` meaningful; a (crest - trough)/2 scaling would cancel it).
-For ffc the extremes are exact (``a0 +- sqrt(a1^2 + b1^2)``); for tfc they come from 256
-samples per period plus the rigorous interpolation bound ``max|f''| d^2 / 8``
-(``d = 2 pi / 256``), so ``|theta_i| <= A_i`` always holds and the peak is within
-``~1e-4 A_i`` of ``A_i``. The normalisation is computed once per parameter set (in
-``prepare``), never per step.
+For ffc the extremes are exact (``a0 +- sqrt(a1^2 + b1^2)``); for tfc they are found by
+Newton's method from a grid of starts (see :func:`fourier_normaliser`), exact to rounding.
+The normalisation is computed once per parameter set (in ``prepare``), never per step.
 
 Parameter counts: ``1 + N (2 + 2 K)``: ffc Y-bot (4 modules) 17, tfc Y-bot 25, tfc Lizard
 (6 modules) 37.
@@ -33,31 +31,57 @@ from .spec import ParameterSpec
 
 __all__ = ["FourierController", "fourier_normaliser"]
 
-_SAMPLES = 256
+_NEWTON = 5
 
 
-def fourier_normaliser(a0: ca.SX, a: ca.SX, b: ca.SX) -> ca.SX:
-    """Symbolic ``phi = max(|crest|, |trough|)`` (an upper bound for ``K > 1``).
+def _newton_function(k: int) -> ca.Function:
+    """``(a0, a, b, s0) -> max |f|`` along 5 Newton iterations on ``f' = 0`` from ``s0``."""
+    a0, a, b, s0 = ca.SX.sym("a0"), ca.SX.sym("a", k), ca.SX.sym("b", k), ca.SX.sym("s0")
+    n = ca.DM(np.arange(1, k + 1))
+    s = s0
+    best = ca.fabs(a0 + ca.sum1(a * ca.cos(n * s) + b * ca.sin(n * s)))
+    for _ in range(_NEWTON):
+        c, sn = ca.cos(n * s), ca.sin(n * s)
+        # f' = sum n (b_n cos - a_n sin);  f'' = -sum n^2 (a_n cos + b_n sin)
+        d1 = ca.sum1(n * (b * c - a * sn))
+        d2 = -ca.sum1(n**2 * (a * c + b * sn))
+        s = s - ca.if_else(ca.fabs(d2) > 1e-12, d1 / d2, 0)
+        best = ca.fmax(best, ca.fabs(a0 + ca.sum1(a * ca.cos(n * s) + b * ca.sin(n * s))))
+    return ca.Function(f"fourier_newton_k{k}", [a0, a, b, s0], [best])
+
+
+def fourier_normaliser(harmonics: int) -> ca.Function:
+    """``phi(a0, a, b) = max(|crest|, |trough|)`` of ``a0 + sum a_n cos(n s) + b_n sin(n s)``.
 
     Parameters
     ----------
-    a0
-        Constant term (1).
-    a, b
-        Cosine and sine coefficients of harmonics ``1..K`` (1), column vectors.
+    harmonics
+        Number ``K`` of harmonics; ``a`` and ``b`` have ``K`` entries (1).
+
+    Returns
+    -------
+    casadi.Function
+        ``(a0, a, b) -> phi`` (an MX function for ``K > 1``).
+
+    Notes
+    -----
+    ``K = 1``: exact, ``|a0| + sqrt(a1^2 + b1^2)``. ``K > 1``: Newton's method on
+    ``f'(s) = 0`` from ``16 K`` equally spaced starts (5 iterations; crest and trough are
+    both critical points, so both are found), then the largest ``|f|`` over all iterates.
+    Every evaluated ``|f|`` is a lower bound of the true maximum and the iterates next to
+    the extremes converge quadratically, so the result is the extreme to rounding. One
+    start is a mapped function, so the generated code stays small.
     """
-    k = a.shape[0]
+    k = int(harmonics)
     if k == 1:
+        a0, a, b = ca.SX.sym("a0"), ca.SX.sym("a", 1), ca.SX.sym("b", 1)
         # crest/trough = a0 +- sqrt(a1^2 + b1^2)
-        return ca.fabs(a0) + ca.sqrt(a[0] ** 2 + b[0] ** 2)
-    s = np.linspace(0.0, 2 * math.pi, _SAMPLES, endpoint=False)
-    n = np.arange(1, k + 1)[:, None]
-    cos_m, sin_m = ca.DM(np.cos(n * s)), ca.DM(np.sin(n * s))
-    vals = a0 + ca.mtimes(a.T, cos_m) + ca.mtimes(b.T, sin_m)
-    d = 2 * math.pi / _SAMPLES
-    # |f''| <= sum n^2 (|a_n| + |b_n|);  max error of a sampled max <= |f''| d^2 / 8
-    bound = ca.sum1(ca.DM(n[:, 0] ** 2) * (ca.fabs(a) + ca.fabs(b))) * d**2 / 8
-    return ca.mmax(ca.fabs(vals)) + bound
+        phi = ca.fabs(a0) + ca.sqrt(a[0] ** 2 + b[0] ** 2)
+        return ca.Function("fourier_phi_k1", [a0, a, b], [phi])
+    starts = np.linspace(0.0, 2 * math.pi, 16 * k, endpoint=False)
+    a0, a, b = ca.MX.sym("a0"), ca.MX.sym("a", k), ca.MX.sym("b", k)
+    vals = _newton_function(k).map(starts.size, "serial")(a0, a, b, ca.DM(starts).T)
+    return ca.Function(f"fourier_phi_k{k}", [a0, a, b], [ca.mmax(vals)])
 
 
 class FourierController(Controller):
@@ -78,6 +102,8 @@ class FourierController(Controller):
     ----------
     Thesis (seeds/000), section 3.2.2, eqs. 3.2-3.3, tables 3.12-3.18.
     """
+
+    _prepare_symbol = ca.MX
 
     def __init__(
         self,
@@ -119,13 +145,11 @@ class FourierController(Controller):
 
     def _expand(self, p):
         g, m = self.split(p)
-        cols = []
-        for i in range(self.n_modules):
-            col = m[:, i]
-            a, b = col[2::2], col[3::2]
-            phi = ca.fmax(fourier_normaliser(col[1], a, b), 1e-12)
-            cols.append(ca.vertcat(col, 1 / phi))
-        return ca.vertcat(g[0], *cols)
+        n = self.n_modules
+        # phi_i per module, once per parameter set
+        phi = fourier_normaliser(self.harmonics).map(n, "serial")(m[1, :], m[2::2, :], m[3::2, :])
+        inv_phi = 1 / ca.fmax(phi, 1e-12)
+        return ca.vertcat(g[0], ca.vec(ca.vertcat(m, inv_phi)))
 
     def _update(self, x, q, t, dt, y, lim):
         k, n = self.harmonics, self.n_modules

@@ -35,11 +35,28 @@ def _modules(c: Controller, ps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _fourier_phi(c: FourierController, m: np.ndarray) -> np.ndarray:
-    s = np.linspace(0, 2 * math.pi, 4096, endpoint=False)
-    f = m[:, 1, :, None] + 0.0 * s
+    """``max |f|`` over a period: 4096 samples, then a parabola through the best three."""
+    n_s = 4096
+    s = np.linspace(0, 2 * math.pi, n_s, endpoint=False)
+
+    def absf(x: np.ndarray) -> np.ndarray:
+        f = m[:, 1, :, None] + 0.0 * x
+        for h in range(1, c.harmonics + 1):
+            f = f + m[:, 2 * h, :, None] * np.cos(h * x) + m[:, 2 * h + 1, :, None] * np.sin(h * x)
+        return np.abs(f)
+
+    v = absf(s)
+    k = np.argmax(v, axis=-1)
+    y0 = np.take_along_axis(v, ((k - 1) % n_s)[..., None], -1)[..., 0]
+    y1 = np.take_along_axis(v, k[..., None], -1)[..., 0]
+    y2 = np.take_along_axis(v, ((k + 1) % n_s)[..., None], -1)[..., 0]
+    den = y0 - 2 * y1 + y2
+    off = np.where(den < 0, 0.5 * (y0 - y2) / np.where(den < 0, den, 1.0), 0.0)
+    x = s[k] + off * (s[1] - s[0])
+    f = m[:, 1] + 0.0 * x
     for h in range(1, c.harmonics + 1):
-        f = f + m[:, 2 * h, :, None] * np.cos(h * s) + m[:, 2 * h + 1, :, None] * np.sin(h * s)
-    return np.maximum(np.abs(f).max(axis=-1), 1e-12)
+        f = f + m[:, 2 * h] * np.cos(h * x) + m[:, 2 * h + 1] * np.sin(h * x)
+    return np.maximum(np.maximum(np.abs(f), y1), 1e-12)
 
 
 def _make_update(c: Controller, ps: np.ndarray):

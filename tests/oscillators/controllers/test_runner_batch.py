@@ -18,8 +18,8 @@ def test_compiled_batch_matches_numpy_reference(controllers, kind):
     lim, plant = ServoLimits(max_rate=4.0), ServoLag(0.04)
     a = c.simulate(ps, 300, limits=lim, plant=plant).setpoints
     b = numpy_reference_run(c, ps, 300, limits=lim, plant=plant)
-    # tfc: the compiled normaliser is a rigorous upper bound, ~1e-4 above the sampled one
-    tol = 5e-4 if kind == "tfc" else 1e-6
+    # Fourier: the numpy normaliser is sampled + parabola (independent of the Newton one)
+    tol = 1e-8
     np.testing.assert_allclose(a, b, atol=tol, rtol=0)
 
 

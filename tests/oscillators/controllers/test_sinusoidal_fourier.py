@@ -47,7 +47,13 @@ def test_tfc_normalisation_bounds(coeffs, amp):
     inst = c.make_instance(p)
     u = np.array([inst.step(0.001)[0] for _ in range(1000)])
     assert np.abs(u).max() <= amp * (1 + 1e-12)
-    assert np.abs(u).max() >= amp * (1 - 2e-3)
+    assert np.abs(u).max() >= amp * (1 - 2e-3)  # sampled at 1 ms: peak between samples
+    # the normaliser is the exact extreme: compare with a dense independent evaluation
+    s = np.linspace(0, 2 * math.pi, 200001)
+    a0, a1, b1, a2, b2 = coeffs
+    f = a0 + a1 * np.cos(s) + b1 * np.sin(s) + a2 * np.cos(2 * s) + b2 * np.sin(2 * s)
+    q = c.prepare(p)
+    assert 1 / q[-1] == pytest.approx(np.abs(f).max(), rel=1e-8, abs=1e-12)
 
 
 _TFC = []
