@@ -220,3 +220,29 @@ def test_shipped_scenarios_load():
     assert files
     for f in files:
         load_scenario(f)
+
+
+@pytest.mark.parametrize("controller", ["sinusoidal", "neural"])
+def test_other_controllers_drive_the_robot(tmp_path, controller, capsys):
+    out = tmp_path / controller
+    assert (
+        main(
+            [
+                "ybot",
+                "--controller",
+                controller,
+                "--duration",
+                "1s",
+                "--out",
+                str(out),
+                "--quiet",
+                "--no-plot",
+            ]
+        )
+        == 0
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["settings"]["controller"] == controller
+    data = np.load(out / "timeseries.npz")
+    assert data["controller.u"].shape == (101, 4)
+    assert np.ptp(data["plant.q"][:, 2]) > 0.01  # the joints move

@@ -1,0 +1,151 @@
+"""Paper Fig. 8: cycles to converge vs communication step (1..30 integration steps).
+
+Five random starts per point, policies "zero" (coupling only at message instants) and
+"hold" (last message held), the 5-oscillator chain alone and with the YaMoR snake body in
+the loop (phases from the measured joint angles, desired lags = the body's lags with a
+message every step). Writes fig8_convergence.png, .json, .csv into the output folder.
+
+Run: python examples/40_cosim_fig8_convergence.py [--short] [--out DIR]
+(full mode: a few minutes for the chain, several more for the Exudyn snake).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from cosim.paper import ChainSetup, body_reference_lags, convergence_trial
+from cosim.result import atomic_write_text, dump_json
+
+POLICIES = ("zero", "hold")
+
+
+def plan(short: bool) -> dict:
+    """What to run: comm steps, trials and the longest run (s) for chain and snake."""
+    if short:
+        return {"chain": ([1, 10], 1, 60.0), "snake": ([1], 1, 40.0), "reference_s": 12.0}
+    return {
+        "chain": (list(range(1, 31)), 5, 150.0),
+        "snake": ([1, 10, 20, 30], 2, 150.0),
+        "reference_s": 20.0,
+    }
+
+
+def run(out_dir: str | Path, short: bool = False, body_lags: np.ndarray | None = None) -> dict:
+    """Run the sweep, write CSV/JSON/PNG into ``out_dir``; return the JSON summary.
+
+    ``body_lags``: the snake's reference lags (rad) if already computed
+    (:func:`cosim.paper.body_reference_lags`).
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    setup = ChainSetup()
+    p = plan(short)
+    if body_lags is None:
+        body_lags = body_reference_lags(setup, p["reference_s"])
+    rows = []
+    for system in ("chain", "snake"):
+        steps, trials, max_duration = p[system]
+        lags = body_lags if system == "snake" else None
+        for k in steps:
+            for policy in POLICIES:
+                if system == "snake" and short and policy == "hold":
+                    continue  # k = 1: hold and zero are the same run
+                for seed in range(trials):
+                    c = convergence_trial(
+                        setup, k, policy, seed, max_duration, system == "snake", lags
+                    )
+                    rows.append((system, k, policy, seed, c))
+    summary = _summarise(rows, np.asarray(body_lags), short, p)
+    _write(out, rows, summary)
+    return summary
+
+
+def _summarise(rows, lags, short, p) -> dict:
+    res: dict = {
+        "short": short,
+        "tolerance_rad": 0.1,
+        "settle_cycles": 2.0,
+        "body_reference_lags_rad": lags.tolist(),
+        "max_duration_s": {s: p[s][2] for s in ("chain", "snake")},
+        "trials": {s: p[s][1] for s in ("chain", "snake")},
+    }
+    for system in ("chain", "snake"):
+        for policy in POLICIES:
+            sel = [r for r in rows if r[0] == system and r[2] == policy]
+            steps = sorted({r[1] for r in sel})
+            mean, n_conv = [], []
+            for k in steps:
+                vals = [r[4] for r in sel if r[1] == k]
+                finite = [v for v in vals if np.isfinite(v)]
+                n_conv.append(len(finite))
+                mean.append(float(np.mean(finite)) if len(finite) == len(vals) else None)
+            res[f"{system}_{policy}"] = {
+                "comm_steps": steps,
+                "mean_cycles": mean,
+                "n_converged": n_conv,
+            }
+    for key in ("chain_zero", "chain_hold"):
+        z = res[key]
+        pts = [(k, v) for k, v in zip(z["comm_steps"], z["mean_cycles"], strict=True) if v]
+        if len(pts) >= 2:
+            slope, icpt = np.polyfit(*zip(*pts, strict=True), 1)
+            res[f"{key}_linear_fit"] = {
+                "cycles_per_comm_step": float(slope),
+                "intercept_cycles": float(icpt),
+            }
+    return res
+
+
+def _write(out: Path, rows, summary: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["system", "comm_steps", "policy", "trial", "cycles_to_converge"])
+    w.writerows(rows)
+    atomic_write_text(out / "fig8_convergence.csv", buf.getvalue())
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for ax, system in zip(axes, ("chain", "snake"), strict=True):
+        for policy, mk in zip(POLICIES, ("o", "s"), strict=True):
+            sel = [r for r in rows if r[0] == system and r[2] == policy and np.isfinite(r[4])]
+            if not sel:
+                continue
+            ax.plot(
+                [r[1] for r in sel], [r[4] for r in sel], mk, alpha=0.4, label=f"{policy} (trials)"
+            )
+            d = summary[f"{system}_{policy}"]
+            pts = [(k, v) for k, v in zip(d["comm_steps"], d["mean_cycles"], strict=True) if v]
+            if pts:
+                ax.plot(*zip(*pts, strict=True), "-", label=f"{policy} mean")
+        title = "5-oscillator chain" if system == "chain" else "with the YaMoR snake body"
+        ax.set(xlabel="communication step (integration steps of 10 ms)", title=title)
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("cycles to converge (all lags within 0.1 rad)")
+    fig.suptitle("Fig. 8: convergence vs communication step (missing points: not converged)")
+    fig.tight_layout()
+    tmp = out / ".fig8_convergence.tmp.png"
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(out / "fig8_convergence.png")
+    dump_json(out / "fig8_convergence.json", summary)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--short", action="store_true", help="a few points only (CI)")
+    ap.add_argument("--out", default="out/fig8", help="output folder")
+    args = ap.parse_args()
+    s = run(args.out, args.short)
+    print({k: v for k, v in s.items() if k.endswith("fit")})
+
+
+if __name__ == "__main__":
+    main()

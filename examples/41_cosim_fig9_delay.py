@@ -1,0 +1,133 @@
+"""Paper Fig. 9: mean and max phase-lag error after 50 s vs link delay (0..300 ms).
+
+Communication step 50 ms; policies hold (the paper's), zero and extrapolate; the
+5-oscillator chain alone (5 random starts) and with the YaMoR snake body in the loop
+(joint phases from peaks, desired lags = the body's lags with a message every step and no
+delay). Writes fig9_delay.png, .json, .csv into the output folder.
+
+Run: python examples/41_cosim_fig9_delay.py [--short] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from cosim.paper import ChainSetup, body_reference_lags, delay_trial
+from cosim.result import atomic_write_text, dump_json
+
+POLICIES = ("hold", "zero", "extrapolate")
+COMM_PERIOD = 0.05
+
+
+def plan(short: bool) -> dict:
+    """Delays (s), trials, duration (s) and start for chain and snake."""
+    if short:
+        return {
+            "chain": ([0.0, 0.1, 0.3], 1, 20.0, "random"),
+            "snake": ([0.1], 1, 20.0, "locked"),
+            "reference_s": 12.0,
+        }
+    return {
+        "chain": ([round(0.025 * k, 3) for k in range(13)], 5, 50.0, "random"),
+        "snake": ([0.0, 0.05, 0.1, 0.2, 0.3], 1, 50.0, "random"),
+        "reference_s": 20.0,
+    }
+
+
+def run(out_dir: str | Path, short: bool = False, body_lags: np.ndarray | None = None) -> dict:
+    """Run the sweep, write CSV/JSON/PNG into ``out_dir``; return the JSON summary."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    setup = ChainSetup()
+    p = plan(short)
+    if body_lags is None:
+        body_lags = body_reference_lags(setup, p["reference_s"])
+    rows = []
+    for system, pols in (("chain", POLICIES), ("snake", ("hold",))):
+        delays, trials, duration, start = p[system]
+        for d in delays:
+            for policy in pols:
+                for seed in range(trials):
+                    mean, mx = delay_trial(
+                        setup,
+                        d,
+                        policy,
+                        COMM_PERIOD,
+                        seed,
+                        duration,
+                        system == "snake",
+                        body_lags,
+                        start,
+                    )
+                    rows.append((system, d, policy, seed, mean, mx))
+    summary: dict = {
+        "short": short,
+        "comm_period_s": COMM_PERIOD,
+        "body_reference_lags_rad": np.asarray(body_lags).tolist(),
+        "runs": {
+            s: {"delays_s": p[s][0], "trials": p[s][1], "duration_s": p[s][2], "start": p[s][3]}
+            for s in ("chain", "snake")
+        },
+    }
+    for system, pols in (("chain", POLICIES), ("snake", ("hold",))):
+        for policy in pols:
+            sel = [r for r in rows if r[0] == system and r[2] == policy]
+            ds = sorted({r[1] for r in sel})
+            summary[f"{system}_{policy}"] = {
+                "delay_s": ds,
+                "mean_error_rad": [float(np.mean([r[4] for r in sel if r[1] == d])) for d in ds],
+                "max_error_rad": [float(np.max([r[5] for r in sel if r[1] == d])) for d in ds],
+            }
+    _write(out, rows, summary)
+    return summary
+
+
+def _write(out: Path, rows, summary: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["system", "delay_s", "policy", "trial", "mean_error_rad", "max_error_rad"])
+    w.writerows(rows)
+    atomic_write_text(out / "fig9_delay.csv", buf.getvalue())
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for key, d in summary.items():
+        if not isinstance(d, dict) or "delay_s" not in d:
+            continue
+        x = 1000 * np.array(d["delay_s"])
+        (line,) = ax.plot(x, d["mean_error_rad"], "o-", label=f"{key} mean")
+        ax.plot(x, d["max_error_rad"], "--", color=line.get_color(), label=f"{key} max")
+    ax.set(
+        xlabel="link delay (ms)",
+        ylabel="phase-lag error at the end (rad)",
+        title=f"Fig. 9: phase-lag error vs delay (communication step "
+        f"{1000 * summary['comm_period_s']:.0f} ms)",
+    )
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    tmp = out / ".fig9_delay.tmp.png"
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(out / "fig9_delay.png")
+    dump_json(out / "fig9_delay.json", summary)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--short", action="store_true", help="a few points only (CI)")
+    ap.add_argument("--out", default="out/fig9", help="output folder")
+    args = ap.parse_args()
+    s = run(args.out, args.short)
+    print(s["chain_hold"], s["snake_hold"])
+
+
+if __name__ == "__main__":
+    main()
