@@ -7,14 +7,10 @@ squareness. Writes ``waveforms.png``, ``waveforms.csv`` (one column per curve) a
 
 from __future__ import annotations
 
-import argparse
-import csv
-import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+from _common import cli, save_csv, save_figure, save_json
 
 from oscillators.controllers import FULL_NAMES, feature_waveform
 
@@ -59,13 +55,6 @@ PANELS = {
 }
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-
-
 def run(out_dir: str | Path, short: bool = False) -> dict:
     """Evaluate and plot every waveform family; return the summary."""
     import matplotlib
@@ -93,29 +82,13 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
         ax.legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
-    tmp_png = out / ".waveforms.tmp.png"
-    fig.savefig(tmp_png, dpi=80 if short else 120)
-    plt.close(fig)
-    os.replace(tmp_png, out / "waveforms.png")
-    rows = [["t_s", *curves]] + [[f"{x:.6g}", *(f"{c[k]:.6g}" for c in curves.values())]
-                                 for k, x in enumerate(t)]  # fmt: skip
-    fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-")
-    with os.fdopen(fd, "w", newline="") as fh:
-        csv.writer(fh).writerows(rows)
-    os.replace(tmp, out / "waveforms.csv")
+    save_figure(fig, out / "waveforms.png")
+    rows = ([f"{x:.6g}", *(f"{c[k]:.6g}" for c in curves.values())] for k, x in enumerate(t))
+    save_csv(out / "waveforms.csv", ["t_s", *curves], rows)
     result = {"n_curves": len(curves), "curves": summary}
-    _atomic_write(out / "summary.json", json.dumps(result, indent=2))
+    save_json(out / "summary.json", result)
     return result
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/10_controllers_waveforms")
-    ap.add_argument("--short", action="store_true")
-    args = ap.parse_args()
-    res = run(args.out, args.short)
-    print(f"wrote {res['n_curves']} curves to {args.out}")
-
-
 if __name__ == "__main__":
-    main()
+    cli(run, __doc__.splitlines()[0])

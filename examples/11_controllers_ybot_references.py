@@ -9,15 +9,11 @@ number of set-point changes).
 
 from __future__ import annotations
 
-import argparse
-import csv
-import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+from _common import cli, save_csv, save_figure, save_json
 
 from oscillators import chain
 from oscillators.controllers import (
@@ -118,33 +114,13 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     axes[0].legend(fontsize=7, ncol=4, loc="upper right")
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
-    tmp = out / ".references.tmp.png"
-    fig.savefig(tmp, dpi=80 if short else 120)
-    plt.close(fig)
-    os.replace(tmp, out / "references.png")
+    save_figure(fig, out / "references.png")
     t = np.arange(n_steps) * 0.01
-    fd, tmpc = tempfile.mkstemp(dir=out, prefix=".tmp-")
-    with os.fdopen(fd, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["t_s", *columns])
-        for k in range(n_steps):
-            w.writerow([f"{t[k]:.2f}", *(f"{col[k]:.6g}" for col in columns.values())])
-    os.replace(tmpc, out / "references.csv")
-    fd, tmpj = tempfile.mkstemp(dir=out, prefix=".tmp-")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(summary, fh, indent=2)
-    os.replace(tmpj, out / "summary.json")
+    rows = ([f"{t[k]:.2f}", *(f"{c[k]:.6g}" for c in columns.values())] for k in range(n_steps))
+    save_csv(out / "references.csv", ["t_s", *columns], rows)
+    save_json(out / "summary.json", summary)
     return summary
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/11_controllers_ybot_references")
-    ap.add_argument("--short", action="store_true")
-    args = ap.parse_args()
-    for name, s in run(args.out, args.short).items():
-        print(f"{name:10s} {s['n_params']:3d} parameters, range {s['min_rad']} .. {s['max_rad']}")
-
-
 if __name__ == "__main__":
-    main()
+    cli(run, __doc__.splitlines()[0])

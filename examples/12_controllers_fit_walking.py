@@ -10,15 +10,11 @@ joints (131 values) and plots the reference trajectories. Writes ``fit.png``,
 
 from __future__ import annotations
 
-import argparse
-import csv
-import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+from _common import cli, save_csv, save_figure, save_json
 
 from oscillators.controllers import LEG_JOINTS, Features, WalkingController, fit_waveform
 
@@ -73,10 +69,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
         ax.legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
-    tmp = out / ".fit.tmp.png"
-    fig.savefig(tmp, dpi=80 if short else 110)
-    plt.close(fig)
-    os.replace(tmp, out / "fit.png")
+    save_figure(fig, out / "fit.png")
     n_steps = 100 if short else 300
     res = walk.simulate(p55, n_steps)
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -86,17 +79,9 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     ax.set_ylabel("rad")
     ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
-    tmp = out / ".walking.tmp.png"
-    fig.savefig(tmp, dpi=80 if short else 110)
-    plt.close(fig)
-    os.replace(tmp, out / "walking.png")
-    fd, tmpc = tempfile.mkstemp(dir=out, prefix=".tmp-")
-    with os.fdopen(fd, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["joint", "rms_rad", *fits[LEG_JOINTS[0]].params])
-        for j, f in fits.items():
-            w.writerow([j, f"{f.rms:.6g}", *(f"{v:.6g}" for v in f.params.values())])
-    os.replace(tmpc, out / "fits.csv")
+    save_figure(fig, out / "walking.png")
+    rows = ([j, f"{f.rms:.6g}", *(f"{v:.6g}" for v in f.params.values())] for j, f in fits.items())
+    save_csv(out / "fits.csv", ["joint", "rms_rad", *fits[LEG_JOINTS[0]].params], rows)
     summary = {
         "rms_rad": {j: f.rms for j, f in fits.items()},
         "n_reduced": int(p55.size),
@@ -108,23 +93,9 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
             lv: WalkingController(lv).n_params for lv in ("full", "symmetric", "reduced")
         },
     }
-    fd, tmpj = tempfile.mkstemp(dir=out, prefix=".tmp-")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(summary, fh, indent=2)
-    os.replace(tmpj, out / "summary.json")
+    save_json(out / "summary.json", summary)
     return summary
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/12_controllers_fit_walking")
-    ap.add_argument("--short", action="store_true")
-    args = ap.parse_args()
-    s = run(args.out, args.short)
-    for j, r in s["rms_rad"].items():
-        print(f"{j:12s} fit RMS {r:.4f} rad")
-    print(f"walking vector: {s['n_reduced']} -> {s['n_full']} parameters")
-
-
 if __name__ == "__main__":
-    main()
+    cli(run, __doc__.splitlines()[0])

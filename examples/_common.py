@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import os
 import tempfile
@@ -39,6 +40,18 @@ def save_json(path: Path, data: dict) -> Path:
     def write(tmp: str) -> None:
         with open(tmp, "w") as fh:
             json.dump(data, fh, indent=2, default=_plain)
+
+    return _atomic(Path(path), write)
+
+
+def save_csv(path: Path, header: list[str], rows) -> Path:
+    """Write a header and rows (sequences of values) as CSV, atomically."""
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(header)
+            w.writerows(rows)
 
     return _atomic(Path(path), write)
 
