@@ -1,0 +1,192 @@
+"""Co-simulation master overhead, compiled controller call cost and link throughput.
+
+Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
+
+* ``cosim_overhead_pct``        (time through the master - time of a hand-written loop) /
+  time through the master, in %, for the Y-bot with its distributed CPG (4 compiled
+  oscillators, 8 links, a mux and the Exudyn plant, 10 ms steps, the signals of
+  ``python -m cosim.run`` recorded in both); target <= 10 %
+* ``cosim_overhead_us_per_step`` the same difference per 10 ms macro step (us)
+* ``cosim_ybot_rtf`` / ``direct_ybot_rtf``  real-time factors (wall) of the two loops
+* ``cpg_module_buffer_call_us`` one compiled oscillator step from Python through
+  ``Function.buffer()`` (:class:`oscillators.BufferedCall`); target <= ~1 us
+* ``cpg_module_plain_call_us``  the same step as a plain ``Function`` call (for comparison)
+* ``cpg_module_do_step_us``     the step through ``Component.do_step`` (contract bookkeeping)
+* ``ring100_messages_per_s``    messages moved per wall second over the 200 links of a
+  100-module distributed CPG ring (every link: 10 ms period, 20 ms delay, 5 % loss, hold)
+* ``ring100_rtf``               real-time factor of that ring
+
+Times are this process's CPU time (``time.process_time``, all its threads), best of the
+repeats: on the shared 2-core machine other jobs stretch wall times by up to 2x, which
+swamps a difference of a few %; the wall-time figure is printed as a comment alongside.
+
+The plant advances in place: :class:`cosim.RobotPlant` writes the set-points and continues
+the same Exudyn solver every macro step (``RobotSim.advance``); the hand-written loop does the
+same calls, so the difference is the master (links, scheduling, recording, contract). The two
+loops are checked to produce the same joint trajectory bit for bit.
+
+Usage: ``python benchmarks/bench_cosim.py [--quick]`` (quick: < 1 min).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from cosim import LinkSettings, Master, distributed_cpg
+from cosim.adapters.cpg import module_step_function
+from cosim.experiment import RunConfig, build_master
+from oscillators import BufferedCall, CpgNetwork, ring
+
+
+def through_master(duration: float) -> tuple[tuple[float, float], np.ndarray, int]:
+    """(CPU, wall) time (s), the joint angles (rad) and macro steps of the Y-bot run."""
+    m, _info = build_master(RunConfig(morphology="ybot", duration=duration))
+    m.initialize()
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = m.run(duration)
+    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    q = res["plant.q"][1]
+    m.close()
+    return (cpu, wall), q, len(q) - 1
+
+
+def direct_loop(duration: float) -> tuple[tuple[float, float], np.ndarray]:
+    """The same experiment stepped by hand: modules (Jacobi), set-points, plant, records."""
+    m, info = build_master(RunConfig(morphology="ybot", duration=duration))
+    m.initialize()  # resets the components exactly as a master run would
+    names = info["modules"]
+    mods = [m.components[n] for n in names]
+    sim = m.components["plant"].sim
+    index = {n: k for k, n in enumerate(names)}
+    h = mods[0].step
+    calls = []
+    for mod in mods:
+        bc = mod._call
+        ins = [(index[nb], 5 + j, 5 + mod.k + j) for j, nb in enumerate(mod.neighbours)]
+        calls.append((bc, bc.inputs[0], bc.inputs[1], bc.outputs[0], bc.outputs[1], ins))
+        bc.inputs[2][0] = h
+    pr = np.array([[mod.x0[0], mod.x0[1]] for mod in mods])
+    theta = np.array([mod.y["theta"][0] for mod in mods])
+    rec_q, rec_pos, rec_pr, rec_theta = [sim.joint_positions().copy()], [], [], []
+    rec_pos.append(sim.marker_pose()[1].copy())
+    n_steps = round(duration / h)
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(n_steps):
+        sim.set_targets(theta)  # set-points valid at t drive the plant over [t, t + h]
+        sim.advance(h)
+        rec_q.append(sim.joint_positions().copy())
+        rel, pos = sim.marker_pose()
+        rec_pos.append((pos.copy(), np.arctan2(rel[1, 0], rel[0, 0]), rel[2, 2] > 0))
+        old = pr.copy()  # Jacobi: every module sees its neighbours' (phi, r) at t
+        for k, (bc, s_in, p, s_out, th, ins) in enumerate(calls):
+            for j, i_phi, i_r in ins:
+                p[i_phi] = old[j, 0]
+                p[i_r] = old[j, 1]
+            bc()
+            s_in[:] = s_out
+            pr[k] = s_out[:2]
+            theta[k] = th[0]
+        rec_pr.append(pr.copy())
+        rec_theta.append(theta.copy())
+    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    m.close()
+    return (cpu, wall), np.array(rec_q)
+
+
+def overhead(duration: float, repeats: int) -> dict[str, float]:
+    """Best-of-``repeats`` times of both loops (interleaved) and the overhead."""
+    wm, wd = [], []
+    for _ in range(repeats):
+        w, q_master, n = through_master(duration)
+        wm.append(w)
+        w, q_direct = direct_loop(duration)
+        wd.append(w)
+    same = np.array_equal(q_master, q_direct)
+    diff = float(np.max(np.abs(q_master - q_direct)))
+    if not same:
+        print(f"# WARNING: master and direct joint trajectories differ by up to {diff:.3g} rad")
+    best_m, best_d = min(c for c, _ in wm), min(c for c, _ in wd)
+    wall_m, wall_d = min(w for _, w in wm), min(w for _, w in wd)
+    return {
+        "wall_pct": 100 * (wall_m - wall_d) / wall_m,
+        "pct": 100 * (best_m - best_d) / best_m,
+        "us_per_step": 1e6 * (best_m - best_d) / n,
+        "rtf_master": duration / wall_m,
+        "rtf_direct": duration / wall_d,
+        "identical": same,
+    }
+
+
+def controller_call(n: int) -> dict[str, float]:
+    """Per-step cost of one compiled oscillator (2 neighbours), three ways (us)."""
+    f = module_step_function(2)
+    bc = BufferedCall(f)
+    bc.inputs[0][:] = [0.1, 0.5, 0.0, 0.0, 0.0]
+    bc.inputs[1][:5] = [np.pi / 2, 0.5, 0.0, 20.0, 20.0]
+    bc.inputs[2][0] = 0.01
+    buffered = min(bc.timeit(n) for _ in range(3))
+    s, p = np.array(bc.inputs[0]), np.array(bc.inputs[1])
+    t0 = time.perf_counter()
+    for _ in range(n // 20):
+        f(s, p, 0.01)
+    plain = (time.perf_counter() - t0) / (n // 20)
+    net = CpgNetwork(ring(3, 5.0, 2 * np.pi / 3))
+    d = distributed_cpg(net, net.parameters(), net.random_state(np.random.default_rng(0)))
+    mod = d.modules[0]
+    t0 = time.perf_counter()
+    for k in range(n):
+        mod.do_step(k * 0.01, 0.01)
+    do_step = (time.perf_counter() - t0) / n
+    return {"buffer": 1e6 * buffered, "plain": 1e6 * plain, "do_step": 1e6 * do_step}
+
+
+def ring100(duration: float) -> dict[str, float]:
+    """Messages per wall second over the links of a 100-module distributed CPG ring."""
+    net = CpgNetwork(ring(100, 5.0, 2 * np.pi / 100))
+    x0 = net.random_state(np.random.default_rng(1))
+    link = LinkSettings(period="10ms", delay="20ms", loss=0.05, policy="hold")
+    d = distributed_cpg(net, net.parameters(), x0, link=link)
+    m = Master(tick="10ms", seed=0)
+    d.add_to(m)
+    m.initialize()
+    t0 = time.perf_counter()
+    res = m.run(duration)
+    wall = time.perf_counter() - t0
+    tot = res.link_totals()
+    return {
+        "links": len(res.links),
+        "sent": tot["sent"],
+        "rate": tot["sent"] / wall,
+        "rtf": duration / wall,
+        "loss": tot["loss_ratio"],
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="short runs (< 1 min)")
+    args = ap.parse_args()
+    dur, rep = (3.0, 2) if args.quick else (10.0, 3)
+    module_step_function(2)  # compile (or load from the cache) before timing anything
+    ov = overhead(dur, rep)
+    print(f"# Y-bot {dur:g} s, best of {rep}: trajectories identical: {ov['identical']}")
+    print(f"BENCH cosim_overhead_pct {ov['pct']:.2f}")
+    print(f"# the same from wall times: {ov['wall_pct']:.2f} % (noisy on a shared machine)")
+    print(f"BENCH cosim_overhead_us_per_step {ov['us_per_step']:.1f}")
+    print(f"BENCH cosim_ybot_rtf {ov['rtf_master']:.2f}")
+    print(f"BENCH direct_ybot_rtf {ov['rtf_direct']:.2f}", flush=True)
+    cc = controller_call(20_000 if args.quick else 200_000)
+    print(f"BENCH cpg_module_buffer_call_us {cc['buffer']:.3f}")
+    print(f"BENCH cpg_module_plain_call_us {cc['plain']:.2f}")
+    print(f"BENCH cpg_module_do_step_us {cc['do_step']:.2f}", flush=True)
+    r = ring100(5.0 if args.quick else 30.0)
+    print(f"# ring100: {r['links']} links, {r['sent']} messages, loss {100 * r['loss']:.1f} %")
+    print(f"BENCH ring100_messages_per_s {r['rate']:.0f}")
+    print(f"BENCH ring100_rtf {r['rtf']:.2f}")
+
+
+if __name__ == "__main__":
+    main()
