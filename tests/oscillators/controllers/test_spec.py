@@ -1,4 +1,5 @@
 import math
+import re
 
 import numpy as np
 import pytest
@@ -78,3 +79,36 @@ def test_periodic_bound_names_units():
     c = SinusoidalController(1)
     spec = c.layout.specs[c.layout.index("phi[0]")]
     assert spec.unit == "rad" and spec.upper == pytest.approx(2 * math.pi)
+
+
+KINDS = ["sinusoidal", "ffc", "tfc", "neural", "invsin", "cpg", "waveform", "walking"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_every_controller_rejects_bad_parameters(controllers, kind):
+    """Out of bounds, wrong length, NaN: a ControllerParameterError naming value and source."""
+    c = controllers[kind]
+    good = c.layout.defaults()
+    owner = type(c).__name__
+    lo, hi = c.layout.bounds()
+    k = len(good) - 1  # the last parameter (a per-module one where there are any)
+    name = c.layout.names[k]
+    bad = good.copy()
+    bad[k] = hi[k] + 1.0
+    with pytest.raises(ControllerParameterError, match=rf"{owner}.*{re.escape(name)} = .*outside"):
+        c.prepare(bad)
+    bad[k] = lo[k] - 1.0
+    with pytest.raises(ControllerParameterError, match=re.escape(name)):
+        c.layout.validate(bad)
+    with pytest.raises(
+        ControllerParameterError, match=rf"length {len(good)}.*\({len(good) + 1},\)"
+    ):
+        c.prepare(np.append(good, 0.0))
+    bad = good.copy()
+    bad[0] = np.nan
+    with pytest.raises(ControllerParameterError, match=rf"{re.escape(c.layout.names[0])} = nan"):
+        c.prepare(bad)
+    pop = np.tile(good, (4, 1))
+    pop[3, k] = np.inf
+    with pytest.raises(ControllerParameterError, match=rf"row 3.*{re.escape(name)}"):
+        c.simulate(pop, 10)

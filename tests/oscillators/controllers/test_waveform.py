@@ -162,3 +162,84 @@ def test_compiled_controller_period_and_range(seed):
         d = jp[j, IDX["D"]]
         k = round(d / 0.01)
         np.testing.assert_allclose(u[k:, j], u[:-k, j], atol=1e-9)
+
+
+# --- each feature at its neutral value is the simpler waveform --------------------------
+def _pwl_lobe(s, amp, p, alpha, s0, q):
+    """Independent reference lobe on ``s`` in [0, 1]: a trapezoid through its breakpoints.
+
+    The pulse starts at ``s0``, lasts ``alpha``, rises to the full amplitude at the fraction
+    ``q p`` of the pulse and falls from ``1 - q (1 - p)``; zero outside.
+    """
+    xp = [s0, s0 + alpha * q * p, s0 + alpha * (1 - q * (1 - p)), s0 + alpha]
+    return amp * np.interp(s, xp, [0.0, 1.0, 1.0, 0.0], left=0.0, right=0.0)
+
+
+def _pwl_waveform(t, lobe_up, lobe_down, b, c, d):
+    u = np.mod((t - c) / d, 1.0)
+    return b + np.where(u < 0.5, lobe_up(2 * u), -lobe_down(2 * u - 1))
+
+
+def _simpler(feature, f, t):
+    """The waveform without ``feature``, from its own (simpler) definition."""
+    a_u, a_d, e_u, e_d, al_u, al_d, g_u, g_d, q_u, q_d, b, c, d = f
+    p_u, p_d = (1 + e_u) / 2, (1 + e_d) / 2
+    s0_u, s0_d = g_u * (1 - al_u), g_d * (1 - al_d)
+    if feature == "symmetry":  # peak in the middle of each pulse: p = 1/2
+        p_u = p_d = 0.5
+    if feature == "width":  # the pulse fills its half-cycle; where it sits is then moot
+        al_u = al_d = 1.0
+        s0_u = s0_d = 0.0
+    if feature == "skew":  # the narrowed pulse is centred in its half-cycle
+        s0_u, s0_d = (1 - al_u) / 2, (1 - al_d) / 2
+    if feature == "squareness":  # plain triangles: the plateau shrinks to the peak
+        q_u = q_d = 1.0
+    if feature == "dual":  # the lower half is the time-mirror of the upper half
+        return _pwl_waveform(
+            t,
+            lambda s: _pwl_lobe(s, a_u, p_u, al_u, s0_u, q_u),
+            lambda s: _pwl_lobe(1 - s, a_u, p_u, al_u, s0_u, q_u),
+            b, c, d,
+        )  # fmt: skip
+    return _pwl_waveform(
+        t,
+        lambda s: _pwl_lobe(s, a_u, p_u, al_u, s0_u, q_u),
+        lambda s: _pwl_lobe(s, a_d, p_d, al_d, s0_d, q_d),
+        b, c, d,
+    )  # fmt: skip
+
+
+FEATURES = ("symmetry", "dual", "width", "skew", "squareness")
+
+
+@pytest.mark.parametrize("feature", FEATURES)
+@settings(max_examples=40, deadline=None)
+@given(shape=SHAPE)
+def test_each_feature_at_neutral_reduces_to_simpler_waveform(feature, shape):
+    full_free = np.array(shape)
+    off = Features(**{feature: False})
+    layout, (m, c) = feature_layout(off), feature_map(off)
+    # the switched-off controller takes the remaining values of the free shape
+    lo, hi = layout.bounds()
+    free = np.clip([full_free[IDX[n]] for n in layout.names], lo, hi)
+    values = dict(zip(layout.names, free, strict=True))
+    full = m @ layout.to_vector(values) + c
+    t = np.linspace(-1.0, 3.0, 4001) * full[IDX["D"]]
+    w = feature_waveform(t, full)
+    # atol: rounding of the phase u (~1e-14) times the steepest slope allowed by the bounds
+    np.testing.assert_allclose(w, _simpler(feature, full, t), atol=1e-7)
+    if feature == "dual":  # odd about the phase C: w(C - s) - B = -(w(C + s) - B)
+        b, c0 = full[IDX["B"]], full[IDX["C"]]
+        np.testing.assert_allclose(
+            feature_waveform(c0 - t, full) - b, -(feature_waveform(c0 + t, full) - b), atol=1e-7
+        )
+    if feature == "width":  # at full width the skew has no effect
+        moved = full.copy()
+        moved[IDX["gamma_up"]], moved[IDX["gamma_down"]] = 0.1, 0.9
+        np.testing.assert_array_equal(feature_waveform(t, moved), w)
+    # and the switched-off parameters sit at their neutral values in the full vector
+    neutral = {"symmetry": {"E_up": 0, "E_down": 0}, "width": {"alpha_up": 1, "alpha_down": 1},
+               "skew": {"gamma_up": 0.5, "gamma_down": 0.5}, "squareness": {"q_up": 1, "q_down": 1},
+               "dual": {}}[feature]  # fmt: skip
+    for name, v in neutral.items():
+        assert full[IDX[name]] == v
