@@ -9,6 +9,7 @@ FMUs: :mod:`cosim.fmu` (import any co-simulation FMU, export compiled controller
 """
 
 from .adapters import (
+    ControllerComponent,
     CpgModule,
     DistributedCpg,
     FunctionComponent,
@@ -40,6 +41,7 @@ __all__ = [
     "Component",
     "ComponentContractError",
     "Connection",
+    "ControllerComponent",
     "CpgModule",
     "CosimError",
     "CosimResult",

@@ -129,7 +129,7 @@ class _Trial:
         d = distributed_cpg(net, p, x0, link=link, step=setup.dt)
         self.names = d.names
         self.body = body
-        m = Master(tick="1ms" if body else "10ms", seed=seed)
+        m = Master(tick="1ms", seed=seed)  # events only at steps: a fine tick is free
         d.add_to(m)
         m.record(*[f"{n}.pr" for n in d.names])
         if body:
