@@ -7,11 +7,60 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize, signal
+from scipy import signal
 
 from identification._kalman import default_initial_state
 from identification._process_models import ProcessModel
 from identification.errors import FitError
+
+
+def _log_likelihoods(
+    model: ProcessModel,
+    z: NDArray[np.float64],
+    q: NDArray[np.float64],
+    r_scale: NDArray[np.float64],
+    r_base: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+) -> NDArray[np.float64]:
+    """Innovation log-likelihoods of ``B`` filters run side by side on the same data.
+
+    Candidate ``b`` has process noise covariance ``q[b]`` (n, n) and measurement variance
+    ``r_scale[b] * r_base(position)``; ``r_base`` maps an array of ``B`` positions (deg) to their
+    variances (deg^2). One pass over the data serves all candidates, so a grid of noise levels
+    costs about as much as a single filter run. Same recursion, prior and Joseph-form update as
+    :func:`run_filter`. Non-finite or non-positive ``S`` gives ``-inf`` for that candidate.
+    """
+    batch, n = r_scale.size, model.dim_x
+    f, c0 = model.F, float(model.equilibrium[0])
+    finite = z[np.isfinite(z)]
+    first = np.full(batch, finite[0] if finite.size else 0.0)
+    r0 = r_scale * r_base(first)
+    x1, p1 = default_initial_state(model, z, 1.0)
+    x = np.tile(x1 - model.equilibrium, (batch, 1))
+    p = np.tile(p1, (batch, 1, 1))
+    p[:, 0, 0] = r0  # default_initial_state: position variance = R at the first measurement
+    total = np.zeros(batch)
+    measured = np.isfinite(z).tolist()
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        for k in range(z.size):
+            if k:
+                # x = F x ;  P = F P F' + Q  (as two plain matrix products over the stacked rows:
+                # P F', then F (P F') = ((P F')' F')' -- P F' transposed is F P by symmetry)
+                x = x @ f.T
+                pf = (p.reshape(-1, n) @ f.T).reshape(batch, n, n)
+                p = (pf.transpose(0, 2, 1).reshape(-1, n) @ f.T).reshape(batch, n, n) + q
+            if not measured[k]:
+                continue
+            rk = r_scale * r_base(x[:, 0] + c0)
+            s = p[:, 0, 0] + rk
+            y = z[k] - c0 - x[:, 0]
+            gain = p[:, :, 0] / s[:, None]
+            x = x + gain * y[:, None]
+            # Joseph form with H = e0: M = (I - K H) P, P = M (I - K H)' + K R K'
+            m = p - gain[:, :, None] * p[:, None, 0, :]
+            kr = gain * rk[:, None]
+            p = m - m[:, :, :1] * gain[:, None, :] + kr[:, :, None] * gain[:, None, :]
+            total -= 0.5 * (np.log(2.0 * np.pi * s) + y * y / s)
+    return np.where(np.isfinite(total), total, -np.inf)
 
 
 def innovation_log_likelihood(
@@ -19,7 +68,7 @@ def innovation_log_likelihood(
     z: ArrayLike,
     r: float | Callable[[float], float],
 ) -> float:
-    """Innovation log-likelihood of a filter run, lean loop for tuning.
+    """Innovation log-likelihood of a filter run (the tuning loop, one candidate).
 
     Same recursion, prior and Joseph-form update as :func:`run_filter` (tested to agree with
     its filterpy-based ``log_likelihood``), without storing the history.
@@ -31,7 +80,7 @@ def innovation_log_likelihood(
     z : array_like, shape (N,)
         Measured positions (deg); NaN = missing.
     r : float or callable
-        Measurement variance (deg^2) or ``r(position_deg)``.
+        Measurement variance (deg^2) or ``r(position_deg)`` (called with a float).
 
     Returns
     -------
@@ -39,31 +88,17 @@ def innovation_log_likelihood(
         ``sum_k -0.5 (log(2 pi S_k) + y_k^2 / S_k)``.
     """
     z = np.asarray(z, dtype=float).ravel()
-    var = r if callable(r) else (lambda p: float(r))
-    f, q, c0 = model.F, model.Q, float(model.equilibrium[0])
-    finite = z[np.isfinite(z)]
-    x, p = default_initial_state(model, z, float(var(finite[0] if finite.size else 0.0)))
-    x = x - model.equilibrium
-    eye = np.eye(model.dim_x)
-    total = 0.0
-    for k in range(z.size):
-        if k:
-            # x = F x ;  P = F P F' + Q
-            x = f @ x
-            p = f @ p @ f.T + q
-        if not np.isfinite(z[k]):
-            continue
-        rk = float(var(x[0] + c0))
-        s = p[0, 0] + rk
-        y = z[k] - c0 - x[0]
-        gain = p[:, 0] / s
-        x = x + gain * y
-        # P = (I - K H) P (I - K H)' + K R K'
-        ikh = eye.copy()
-        ikh[:, 0] -= gain
-        p = ikh @ p @ ikh.T + np.outer(gain, gain) * rk
-        total += -0.5 * (np.log(2.0 * np.pi * s) + y * y / s)
-    return float(total)
+    if callable(r):
+
+        def r_base(pos: NDArray) -> NDArray:
+            return np.array([float(np.asarray(r(float(pos[0]))))])
+    else:
+        value = float(r)
+
+        def r_base(pos: NDArray) -> NDArray:
+            return np.full(pos.shape, value)
+
+    return float(_log_likelihoods(model, z, model.Q[None], np.ones(1), r_base)[0])
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,9 +116,9 @@ class TuningResult:
     log_likelihood : float
         Innovation log-likelihood at the optimum.
     success : bool
-        Optimiser status.
+        The best likelihood is finite.
     message : str
-        Optimiser message.
+        Search summary.
     at_bound : bool
         A factor ended on a search bound (e.g. ``qc`` at the lower bound: the data are
         consistent with no process noise, a pure sinusoid).
@@ -117,7 +152,7 @@ def tune_noise(
     Parameters
     ----------
     model : ProcessModel
-        Model whose ``qc`` is tuned (its value is the starting point).
+        Model whose ``qc`` is tuned (its own value is not used).
     z : array_like, shape (N,)
         Measured positions (deg).
     r_base : float or callable
@@ -132,50 +167,63 @@ def tune_noise(
     TuningResult
         Tuned model and factors.
     """
-    z = np.asarray(z, dtype=float)
+    z = np.asarray(z, dtype=float).ravel()
     if np.isfinite(z).sum() < 10:
         raise FitError("need at least 10 finite measurements to tune the noise")
+    lo, hi = (float(b) for b in bounds_log10)
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise FitError(f"bounds_log10 must be finite and increasing, got {bounds_log10}")
+    if callable(r_base):
 
-    def r_of(scale: float) -> float | Callable[[float], float]:
-        if callable(r_base):
-            return lambda p: scale * float(np.asarray(r_base(p)))
-        return scale * float(r_base)
+        def r_vec(pos: NDArray) -> NDArray:
+            return np.broadcast_to(np.asarray(r_base(pos), dtype=float), pos.shape)
+    else:
+        value = float(r_base)
+        if not value > 0:
+            raise FitError(f"measurement variance r_base must be > 0, got {value}")
 
-    def cost(theta: NDArray) -> float:
-        theta = np.clip(theta, *bounds_log10)
-        qc = 10.0 ** theta[0]
-        scale = 10.0 ** theta[1] if tune_r else 1.0
-        return -innovation_log_likelihood(model.with_noise(qc), z, r_of(scale))
+        def r_vec(pos: NDArray) -> NDArray:
+            return np.full(pos.shape, value)
 
-    q_start = np.log10(model.qc) if model.qc > 0 else 0.0
-    start = np.array([q_start, 0.0]) if tune_r else np.array([q_start])
-    # Nelder-Mead in log10 space: derivative-free, ~1 % precision on the factors
-    best = optimize.minimize(
-        cost,
-        np.clip(start, *bounds_log10),
-        method="Nelder-Mead",
-        options={"xatol": 5e-3, "fatol": 1e-3, "initial_simplex": _simplex(start)},
+    # Q is linear in qc (Van Loan integrates G Qc G'): Q(qc) = Q(0) + qc (Q(1) - Q(0))
+    q_zero = model.with_noise(0.0).Q
+    q_unit = model.with_noise(1.0).Q - q_zero
+
+    def evaluate(theta: NDArray) -> NDArray:
+        q = q_zero + (10.0 ** theta[:, 0])[:, None, None] * q_unit
+        return _log_likelihoods(model, z, q, 10.0 ** theta[:, 1], r_vec)
+
+    def grid(centre: NDArray, step: float, half: int) -> NDArray:
+        axes = [np.unique(np.clip(c + step * np.arange(-half, half + 1), lo, hi)) for c in centre]
+        if not tune_r:
+            axes[1] = np.zeros(1)
+        return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 2)
+
+    # Coarse 1-decade grid over the whole box, then zoom in 4x around the best point until the
+    # step is ~0.001 decade (0.25 % on the factors). All points of a grid share one filter pass.
+    step = 1.0
+    decades = np.unique(np.append(np.arange(lo, hi, step), hi))
+    axes = (decades, decades if tune_r else np.zeros(1))
+    thetas = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 2)
+    values = evaluate(thetas)
+    best, best_value = thetas[int(np.argmax(values))], float(np.max(values))
+    while step > 2e-3 and np.isfinite(best_value):
+        step /= 4.0
+        thetas = grid(best, step, 4)
+        values = evaluate(thetas)
+        if float(np.max(values)) >= best_value:
+            best, best_value = thetas[int(np.argmax(values))], float(np.max(values))
+    qc = float(10.0 ** best[0])
+    scale = float(10.0 ** best[1])
+    searched = best if tune_r else best[:1]
+    at_bound = bool(np.any(np.isclose(searched, lo) | np.isclose(searched, hi)))
+    success = bool(np.isfinite(best_value))
+    message = (
+        f"grid search converged to {step:.1e} decade"
+        if success
+        else "no noise level gave a finite likelihood"
     )
-    best.x = np.clip(best.x, *bounds_log10)
-    qc = float(10.0 ** best.x[0])
-    scale = float(10.0 ** best.x[1]) if tune_r else 1.0
-    at_bound = bool(
-        np.any(np.isclose(best.x, bounds_log10[0]) | np.isclose(best.x, bounds_log10[1]))
-    )
-    return TuningResult(
-        model.with_noise(qc),
-        qc,
-        scale,
-        -float(best.fun),
-        bool(best.success),
-        str(best.message),
-        at_bound,
-    )
-
-
-def _simplex(start: NDArray) -> NDArray:
-    """Initial simplex with 1-decade steps, so a poor start still finds the right decade."""
-    return np.vstack([start] + [start + np.eye(start.size)[i] for i in range(start.size)])
+    return TuningResult(model.with_noise(qc), qc, scale, best_value, success, message, at_bound)
 
 
 def dominant_frequency(time_s: ArrayLike, z: ArrayLike) -> float:

@@ -1,28 +1,12 @@
 """The identification examples run in short mode and write what they promise."""
 
-import importlib.util
 import json
-import sys
-from pathlib import Path
 
 import pytest
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
-
-def _load(name):
-    sys.path.insert(0, str(EXAMPLES))
-    try:
-        spec = importlib.util.spec_from_file_location(name.replace(".py", ""), EXAMPLES / name)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        return mod
-    finally:
-        sys.path.remove(str(EXAMPLES))
-
-
-def test_calibration_example(tmp_path):
-    s = _load("30_identification_calibration.py").run(tmp_path, short=True)
+def test_calibration_example(tmp_path, load_example):
+    s = load_example("30_identification_calibration.py").run(tmp_path, short=True)
     for name in ("sweeps.csv", "calibration.json", "calibration.png", "noise_by_angle.csv"):
         assert (tmp_path / name).stat().st_size > 500
     assert json.loads((tmp_path / "calibration_summary.json").read_text())["degree"] == 4
@@ -31,8 +15,8 @@ def test_calibration_example(tmp_path):
     assert s["max_curve_error_forward_deg"] < s["max_curve_error_direct_deg"]
 
 
-def test_kalman_example(tmp_path):
-    s = _load("31_identification_kalman.py").run(tmp_path, short=True)
+def test_kalman_example(tmp_path, load_example):
+    s = load_example("31_identification_kalman.py").run(tmp_path, short=True)
     assert (tmp_path / "kalman.png").stat().st_size > 10_000
     assert (tmp_path / "filtered.csv").is_file()
     sin = s["models"]["sinusoidal"]
@@ -42,8 +26,8 @@ def test_kalman_example(tmp_path):
     assert s["frequency_estimate_hz"] == pytest.approx(0.5, rel=0.01)
 
 
-def test_dynamics_example(tmp_path):
-    s = _load("32_identification_servo_dynamics.py").run(tmp_path, short=True)
+def test_dynamics_example(tmp_path, load_example):
+    s = load_example("32_identification_servo_dynamics.py").run(tmp_path, short=True)
     for name in ("servo_fit.png", "cpg_amplitude.png", "cpg_step.csv", "dynamics_summary.json"):
         assert (tmp_path / name).is_file()
     assert s["servo"]["fitted"]["wn"] == pytest.approx(30.0, rel=0.05)

@@ -14,6 +14,7 @@ from identification import (
     rts_smooth,
     run_filter,
     sinusoidal_model,
+    sinusoidal_offset_model,
     tune_noise,
 )
 
@@ -154,6 +155,25 @@ def test_tuning_flags_a_search_bound(rng):
     _, z = simulate(truth, 600, 16.0, rng, [OFFSET, 0.0])
     tuned = tune_noise(truth.with_noise(1.0), z, 16.0, bounds_log10=(-8.0, 1.0))
     assert tuned.at_bound and tuned.qc == pytest.approx(10.0)
+
+
+def test_tuned_likelihood_is_a_filterpy_run_at_a_local_maximum(rng):
+    # 3 states and a fixed offset noise: Q(qc) = Q(0) + qc Q(1) must hold for the stacked pass
+    truth = sinusoidal_offset_model(OMEGA, 50.0, DT, qc_offset=0.5)
+    _, z = simulate(truth, 500, 9.0, rng, [OFFSET + 10.0, 0.0, OFFSET])
+
+    def r_base(p):
+        return 2.0 + 0.02 * np.abs(p)
+
+    tuned = tune_noise(truth.with_noise(1.0), z, r_base)
+    assert tuned.success and not tuned.at_bound
+
+    def loglik(qc, scale):
+        return run_filter(truth.with_noise(qc), z, lambda p: scale * r_base(p)).log_likelihood
+
+    assert tuned.log_likelihood == pytest.approx(loglik(tuned.qc, tuned.r_scale), rel=1e-10)
+    for dq, dr in ((1.02, 1.0), (1 / 1.02, 1.0), (1.0, 1.02), (1.0, 1 / 1.02)):
+        assert loglik(tuned.qc * dq, tuned.r_scale * dr) <= tuned.log_likelihood + 1e-9
 
 
 @pytest.mark.parametrize("factory", [constant_velocity_model, constant_acceleration_model])
