@@ -64,7 +64,7 @@ def best_of(fn, repeat: int) -> float:
     return min(times)
 
 
-def instance_step_us(c, p: np.ndarray, n: int = 20_000) -> float:
+def instance_step_us(c, p: np.ndarray, n: int) -> float:
     """Per-step cost (us) of the stateful runner a co-simulation master calls every 10 ms."""
     inst = c.make_instance(p, ServoLimits(max_rate=6.0))
     y = np.zeros(c.n_modules)
@@ -82,14 +82,14 @@ def main() -> None:
     ap.add_argument("--population", type=int, default=1000)
     args = ap.parse_args()
     m, n_steps, dt = args.population, 1000, 0.01
-    n_single = 5 if args.quick else 25
+    n_single = 3 if args.quick else 25
+    n_instance = 5_000 if args.quick else 20_000
     repeat = 1 if args.quick else 3
     lim, plant = ServoLimits(max_rate=6.0), ServoLag(0.04)
     speedups = {}
     for name, c in controllers().items():
         ps = population(c, m)
-        c.simulate(ps[:2], 100, dt, lim, plant)  # compile the block
-        c.simulate(ps, n_steps, dt, lim, plant)  # compile the map, warm caches
+        c.simulate(ps, 100, dt, lim, plant)  # compile the block and the population map
         t_c = best_of(lambda c=c, ps=ps: c.simulate(ps, n_steps, dt, lim, plant), repeat)
         t_v = best_of(lambda c=c, ps=ps: numpy_reference_run(c, ps, n_steps, dt, lim, plant), 1)
         t_s = best_of(
@@ -108,7 +108,7 @@ def main() -> None:
         print(f"BENCH {name}_evals_per_s {ev_c:.0f}")
         print(f"BENCH {name}_speedup_vs_numpy {ev_c / ev_s:.1f}")
         print(f"BENCH {name}_speedup_vs_numpy_vectorised {ev_c / ev_v:.2f}")
-        print(f"BENCH {name}_instance_step_us {instance_step_us(c, ps[0]):.2f}")
+        print(f"BENCH {name}_instance_step_us {instance_step_us(c, ps[0], n_instance):.2f}")
     print(f"BENCH controllers_min_speedup_vs_numpy {min(speedups.values()):.1f}")
 
 

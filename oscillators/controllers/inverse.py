@@ -57,7 +57,7 @@ def inverse_sinusoid(
         trough ``3T/4``.
     """
     period = 1.0 / frequency
-    s = np.clip((np.asarray(theta, dtype=float) - offset) / amplitude, -1.0, 1.0)
+    s = np.minimum(np.maximum((np.asarray(theta, dtype=float) - offset) / amplitude, -1.0), 1.0)
     a = np.arcsin(s)
     ang = np.where(np.asarray(direction) >= 0, a, math.pi - a)
     t = ang / (2 * math.pi * frequency)

@@ -15,7 +15,7 @@ import numpy as np
 from .base import Controller
 from .cpg import CpgController
 from .fourier import FourierController
-from .inverse import InverseSinusoidalController
+from .inverse import InverseSinusoidalController, inverse_sinusoid
 from .neural import NeuralOscillatorController
 from .servo import ServoLag, ServoLimits
 from .sinusoidal import SinusoidalController
@@ -59,8 +59,8 @@ def _fourier_phi(c: FourierController, m: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(np.abs(f), y1), 1e-12)
 
 
-def _make_update(c: Controller, ps: np.ndarray):
-    """Return ``(state0, update(state, t, dt, y, lo, hi) -> (state, u_raw))``."""
+def _make_update(c: Controller, ps: np.ndarray, lo: np.ndarray, hi: np.ndarray):
+    """Return ``(state0, update(state, t, dt, y) -> (state, u_raw))`` for servo range lo..hi."""
     mm, n = ps.shape[0], c.n_modules
     if isinstance(c, CpgController):
         net = c.network
@@ -71,14 +71,14 @@ def _make_update(c: Controller, ps: np.ndarray):
         w, b = full[:, 3 * n + 2 : 3 * n + 2 + e], full[:, 3 * n + 2 + e :]
         ii = np.array([d[0] for d in net.graph.directed()], dtype=int)
         jj = np.array([d[1] for d in net.graph.directed()], dtype=int)
+        into = np.zeros((e, n))  # coupling k acts on oscillator ii[k]
+        into[np.arange(e), ii] = 1.0
 
-        def update(s, t, dt, y, lo, hi):
+        def update(s, t, dt, y):
             phi, r, dr, x, dx = s
             theta = x + r * np.cos(phi)
             coup = w * r[:, jj] * np.sin(phi[:, jj] - phi[:, ii] - b)
-            dphi = om.copy()
-            for k in range(e):  # scatter-add over incoming couplings
-                dphi[:, ii[k]] += coup[:, k]
+            dphi = om + coup @ into  # sum over the incoming couplings
             ddr = a_r * (a_r / 4 * (amp - r) - dr)
             ddx = a_x * (a_x / 4 * (off - x) - dx)
             return (phi + dt * dphi, r + dt * dr, dr + dt * ddr, x + dt * dx, dx + dt * ddx), theta
@@ -90,7 +90,7 @@ def _make_update(c: Controller, ps: np.ndarray):
         jp = full[:, 1:].reshape(mm, n, len(FULL_NAMES)).transpose(2, 0, 1).copy()
         jp[FULL_NAMES.index("D")] *= period
 
-        def update(s, t, dt, y, lo, hi):
+        def update(s, t, dt, y):
             return s, feature_waveform(t, jp)
 
         return (), update
@@ -98,14 +98,14 @@ def _make_update(c: Controller, ps: np.ndarray):
     if isinstance(c, SinusoidalController):
         f = g[:, :1]
 
-        def update(s, t, dt, y, lo, hi):
+        def update(s, t, dt, y):
             return s, m[:, 0] * np.sin(2 * math.pi * f * t + m[:, 2]) + m[:, 1]
 
         return (), update
     if isinstance(c, FourierController):
         w, inv_phi = g[:, :1], 1.0 / _fourier_phi(c, m)
 
-        def update(s, t, dt, y, lo, hi):
+        def update(s, t, dt, y):
             f = m[:, 1].copy()
             for h in range(1, c.harmonics + 1):
                 f += m[:, 2 * h] * np.cos(h * w * t) + m[:, 2 * h + 1] * np.sin(h * w * t)
@@ -114,10 +114,10 @@ def _make_update(c: Controller, ps: np.ndarray):
         return (), update
     if isinstance(c, NeuralOscillatorController):
         w_in, b_h, w_out, b_o, w_th = (m[:, k] for k in range(5))
+        mid, half = (lo + hi) / 2, (hi - lo) / 2  # the servo range is fixed for a run
 
-        def update(s, t, dt, y, lo, hi):
+        def update(s, t, dt, y):
             u_last, y_prev = s
-            mid, half = (lo + hi) / 2, (hi - lo) / 2
             u_new = mid + half * np.tanh(w_out * np.tanh(w_in * (y - mid) / half + b_h) + b_o)
             u = np.where(np.abs(y - y_prev) < w_th * dt, u_new, u_last)
             return (u, y.copy()), u
@@ -127,10 +127,10 @@ def _make_update(c: Controller, ps: np.ndarray):
         amp, off, f, delta = (m[:, k] for k in range(4))
         period = 1 / f
 
-        def update(s, t, dt, y, lo, hi):
+        def update(s, t, dt, y):
             tau, u_last, dir_last, armed = s
             retime = (armed > 0.5) & (np.abs(y - u_last) > delta)
-            t_star = np.mod(_inv(y, -dir_last, amp, off, f), period)
+            t_star = inverse_sinusoid(y, -dir_last, amp, off, f)
             tau_use = np.where(retime, t_star, tau)
             ang = 2 * math.pi * f * tau_use
             u = amp * np.sin(ang) + off
@@ -140,13 +140,6 @@ def _make_update(c: Controller, ps: np.ndarray):
         z = np.zeros((mm, n))
         return (z, z.copy(), z.copy(), z.copy()), update
     raise TypeError(f"no numpy reference for {type(c).__name__}")
-
-
-def _inv(y, direction, amp, off, f):
-    """Element-wise inverse sinusoid with per-element ``A, O, f`` (s)."""
-    s = np.clip((y - off) / amp, -1.0, 1.0)
-    a = np.arcsin(s)
-    return np.where(direction >= 0, a, math.pi - a) / (2 * math.pi * f)
 
 
 def numpy_reference_run(
@@ -167,13 +160,16 @@ def numpy_reference_run(
     mm, n = ps.shape[0], controller.n_modules
     lim = limits.vector(n)
     lo, hi, rate = lim[:n], lim[n : 2 * n], lim[2 * n]
-    state, update = _make_update(controller, ps)
-    a = plant.decay(dt)
+    state, update = _make_update(controller, ps, lo, hi)
+    a, step = plant.decay(dt), rate * dt
     u_prev, y = np.zeros((mm, n)), np.zeros((mm, n))
     out = np.empty((mm, n_steps, n))
     for k in range(n_steps):
-        state, u_raw = update(state, k * dt, dt, y, lo, hi)
-        u = np.clip(np.clip(u_raw, u_prev - rate * dt, u_prev + rate * dt), lo, hi)
+        state, u_raw = update(state, k * dt, dt, y)
+        # clip(clip(u_raw, u_prev -+ rate dt), lo, hi); minimum/maximum: np.clip is ~2x slower
+        u = np.minimum(
+            np.maximum(np.minimum(np.maximum(u_raw, u_prev - step), u_prev + step), lo), hi
+        )
         out[:, k] = u
         u_prev = u
         y = u + (y - u) * a

@@ -41,9 +41,19 @@ class SinusoidalController(Controller):
             ParameterSpec("phi", "rad", 0.0, 2 * math.pi, 0.0, "phase"),
         )
 
+    def _n_internal(self) -> int:
+        return 1 + 3 * self.n_modules
+
+    def _expand(self, p):
+        # q = [2 pi f, then per module (A cos phi, A sin phi, O)], once per parameter set
+        g, m = self.split(p)
+        amp, off, phi = m[0, :], m[1, :], m[2, :]
+        per_module = ca.vertcat(amp * ca.cos(phi), amp * ca.sin(phi), off)
+        return ca.vertcat(2 * math.pi * g[0], ca.vec(per_module))
+
     def _update(self, x, q, t, dt, y, lim):
-        g, m = self.split(q)
-        f = g[0]
-        amp, off, phi = m[0, :].T, m[1, :].T, m[2, :].T
-        # theta_i = A_i sin(2 pi f t + phi_i) + O_i
-        return x, amp * ca.sin(2 * math.pi * f * t + phi) + off
+        m = ca.reshape(q[1:], 3, self.n_modules)
+        # A sin(w t + phi) + O = (A cos phi) sin(w t) + (A sin phi) cos(w t) + O:
+        # one sine and one cosine per step for all modules
+        wt = q[0] * t
+        return x, m[0, :].T * ca.sin(wt) + m[1, :].T * ca.cos(wt) + m[2, :].T
