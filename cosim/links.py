@@ -180,6 +180,8 @@ class Link:
             for a, b in s.outages
         ]
         self.direct = s.is_direct
+        self.lossless = not self.outages and not s.loss and s.burst is None
+        self.policy = s.policy
         self.reset()
 
     def reset(self) -> None:
@@ -211,14 +213,15 @@ class Link:
             self._last_send = tick
             st.delivered += 1
             return
-        reason = self._loss(tick)
-        if reason:
-            if self.trace is not None:
-                self.trace(("lost", tick, self.src, self.dst, reason))
-            return
+        if not self.lossless:
+            reason = self._loss(tick)
+            if reason:
+                if self.trace is not None:
+                    self.trace(("lost", tick, self.src, self.dst, reason))
+                return
         extra = int(self.rng.integers(0, self.jitter + 1)) if self.jitter else 0
         arrival = tick + self.delay + extra
-        heapq.heappush(self._queue, (arrival, tick, self._seq, np.array(value, dtype=float)))
+        heapq.heappush(self._queue, (arrival, tick, self._seq, value.astype(float)))
         self._seq += 1
         if self.trace is not None:
             self.trace(("send", tick, self.src, self.dst, arrival))
@@ -262,7 +265,7 @@ class Link:
             self.stats.latency_ticks += arrival - send
             if self.trace is not None:
                 self.trace(("recv", tick, self.src, self.dst, send))
-        policy = self.settings.policy
+        policy = self.policy
         if policy == "hold" or self._last_send < 0:
             out[:] = self._last
         elif policy == "zero":
