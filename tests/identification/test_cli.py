@@ -114,44 +114,16 @@ def test_cli_errors_are_reported(workdir, capsys):
     assert "not found" in capsys.readouterr().err
 
 
-def test_module_entry_point(workdir):
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "identification.calibrate",
-            str(workdir / "sweeps.csv"),
-            "-o",
-            str(workdir / "sub.json"),
-            "--no-plot",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-    assert result.returncode == 0, result.stderr
-    assert "wrote" in result.stdout and (workdir / "sub.json").is_file()
+def test_module_entry_points(tmp_path):
+    """``python -m identification.calibrate`` then ``... .filter`` in fresh interpreters."""
 
-
-def test_synth_and_filter_entry_points(tmp_path):
     def run(*args):
         return subprocess.run(
             [sys.executable, "-m", *args], capture_output=True, text=True, timeout=120, check=False
         )
 
-    done = run(
-        "identification.synth",
-        "-o",
-        str(tmp_path / "s.csv"),
-        "--trace",
-        str(tmp_path / "t.csv"),
-        "--sweeps",
-        "1",
-        "--duration",
-        "3",
-    )
-    assert done.returncode == 0, done.stderr
+    args = ["-o", str(tmp_path / "s.csv"), "--trace", str(tmp_path / "t.csv")]
+    assert synth.main([*args, "--sweeps", "1", "--duration", "3"]) == 0  # in-process (fixture)
     done = run(
         "identification.calibrate",
         str(tmp_path / "s.csv"),
@@ -160,7 +132,8 @@ def test_synth_and_filter_entry_points(tmp_path):
         "--no-plot",
     )
     assert done.returncode == 0, done.stderr
-    assert "weights w0..w4" in done.stdout
+    assert "weights w0..w4" in done.stdout and "wrote" in done.stdout
+    assert (tmp_path / "c.json").is_file()
     done = run(
         "identification.filter",
         str(tmp_path / "t.csv"),

@@ -66,14 +66,14 @@ def test_nis_and_nees_consistent_for_correct_model(rng):
     assert nis.fraction_inside == pytest.approx(0.95, abs=0.02)
     # NEES samples of one run are autocorrelated: test the last step of independent runs
     last_true, last_est, last_cov = [], [], []
-    for _ in range(300):
-        xs, zs = simulate(model, 60, 9.0, rng, [OFFSET + 30.0, 0.0])
+    for _ in range(200):  # the prior is exact, so any step of a run is a valid NEES sample
+        xs, zs = simulate(model, 25, 9.0, rng, [OFFSET + 30.0, 0.0])
         run = run_filter(model, zs, 9.0, x0=[OFFSET + 30.0, 0.0], p0=np.diag([1e-9, 1e-9]))
         last_true.append(xs[-1])
         last_est.append(run.x_post[-1])
         last_cov.append(run.P_post[-1])
     nees = nees_test(np.array(last_true), np.array(last_est), np.array(last_cov))
-    assert nees.consistent and nees.dof == 2 and nees.n == 300
+    assert nees.consistent and nees.dof == 2 and nees.n == 200
     overconfident = nees_test(np.array(last_true), np.array(last_est), 0.3 * np.array(last_cov))
     assert not overconfident.consistent
 

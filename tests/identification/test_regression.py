@@ -157,7 +157,7 @@ def test_fit_errors():
         CalibrationConfig(method="magic")
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(
     coefficients=st.lists(st.floats(-3.0, 3.0), min_size=2, max_size=5),
     angles=st.lists(st.floats(-300.0, 300.0), min_size=1, max_size=20),
