@@ -31,6 +31,15 @@ from .spec import ParameterSpec
 __all__ = ["NeuralOscillatorController"]
 
 
+def _tanh(x):
+    """``tanh(x) = 1 - 2 / (exp(2 x) + 1)`` (absolute error < 1e-15; +-1 at +-inf, no NaN).
+
+    The same function as ``tanh``, evaluated through ``exp``: glibc's ``exp`` is about
+    twice as fast as its ``tanh`` for ``|x|`` beyond ~1, where the network mostly works.
+    """
+    return 1 - 2 / (ca.exp(2 * x) + 1)
+
+
 class NeuralOscillatorController(Controller):
     """Uncoupled, event-triggered neural oscillator; closed loop on the actuator position.
 
@@ -88,7 +97,7 @@ class NeuralOscillatorController(Controller):
         # trigger when |y - y_prev| / dt < w_th  (actuator nearly stopped)
         trigger = ca.fabs(y - y_prev) < w_th * dt
         s = (y - mid) / ca.fmax(half, 1e-12)
-        u_new = mid + half * ca.tanh(w_out * ca.tanh(w_in * s + b_h) + b_o)
+        u_new = mid + half * _tanh(w_out * _tanh(w_in * s + b_h) + b_o)
         u = ca.if_else(trigger, u_new, u_last)
         return ca.vertcat(u, y), u
 

@@ -53,3 +53,15 @@ def test_output_scaled_to_servo_range():
     res = c.simulate(c.layout.defaults(), 500, limits=ServoLimits(0.0, 1.0), plant=ServoLag(0.05))
     u = res.setpoints[0, :, 0]
     assert u.min() >= 0.0 and u.max() <= 1.0 and u.max() - u.min() > 0.5
+
+
+def test_exp_form_of_tanh_is_tanh():
+    import casadi as ca
+
+    from oscillators.controllers.neural import _tanh
+
+    x = ca.SX.sym("x")
+    f = ca.Function("t", [x], [_tanh(x)])
+    xs = np.concatenate([np.linspace(-30, 30, 20001), [-800.0, 800.0, -np.inf, np.inf, 0.0]])
+    got = np.asarray(f.map(xs.size)(xs[None, :])).ravel()
+    np.testing.assert_allclose(got, np.tanh(xs), atol=1e-15, rtol=0)
