@@ -70,22 +70,52 @@ class ServoModel:
         if t.shape != u.shape or t.size < 2:
             raise ModelError(f"time and command must match and have >= 2 samples: {t.shape}")
         dt = float(t[1] - t[0])
-        n_sub = substeps or max(1, int(np.ceil(self.wn * dt / 0.02)))
-        h = dt / n_sub
+        n_sub = substeps or self.default_substeps(dt)
         theta, omega = float(u[0]), 0.0
         out = np.empty(t.size)
         out[0] = theta
-        wn2, c = self.wn**2, 2.0 * self.zeta * self.wn
-        vmax = self.rate_limit
         for k in range(1, t.size):
-            target = u[k - 1]
-            for _ in range(n_sub):
-                # v += h (wn^2 (u - theta) - 2 zeta wn v), clipped; theta += h v
-                omega += h * (wn2 * (target - theta) - c * omega)
-                omega = min(vmax, max(-vmax, omega))
-                theta += h * omega
+            theta, omega = self.advance(theta, omega, float(u[k - 1]), dt, n_sub)
             out[k] = theta
         return out
+
+    def default_substeps(self, dt: float) -> int:
+        """Substeps per interval ``dt`` (s) that keep ``wn h <= 0.02``."""
+        return max(1, int(np.ceil(self.wn * dt / 0.02)))
+
+    def advance(
+        self, theta: float, omega: float, target: float, dt: float, substeps: int | None = None
+    ) -> tuple[float, float]:
+        """State after holding the command ``target`` (deg) for ``dt`` (s).
+
+        Parameters
+        ----------
+        theta, omega : float
+            Angle (deg) and speed (deg/s) at the start.
+        target : float
+            Commanded angle (deg), held constant.
+        dt : float
+            Interval (s), >= 0.
+        substeps : int, optional
+            Semi-implicit Euler substeps; default :meth:`default_substeps`.
+
+        Returns
+        -------
+        tuple of float
+            ``(theta, omega)`` at the end of the interval.
+        """
+        if not dt >= 0:
+            raise ModelError(f"ServoModel.advance needs dt >= 0 s, got {dt}")
+        n_sub = substeps or self.default_substeps(dt)
+        h = dt / n_sub
+        wn2, c = self.wn**2, 2.0 * self.zeta * self.wn
+        vmax = self.rate_limit
+        for _ in range(n_sub):
+            # v += h (wn^2 (u - theta) - 2 zeta wn v), clipped; theta += h v
+            omega += h * (wn2 * (target - theta) - c * omega)
+            omega = min(vmax, max(-vmax, omega))
+            theta += h * omega
+        return theta, omega
 
     def to_control(self) -> control.TransferFunction:
         """Linear part ``wn^2 / (s^2 + 2 zeta wn s + wn^2)`` (the rate limit is dropped)."""

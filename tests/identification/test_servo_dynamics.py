@@ -74,3 +74,19 @@ def test_validation():
         cpg_amplitude_system(0.0)
     with pytest.raises(ModelError):
         ServoModel().simulate([0.0], [1.0])
+
+
+def test_advance_in_pieces_equals_simulate():
+    model = ServoModel(30.0, 0.7, 200.0)
+    u = np.where(T > 0.1, 60.0, 0.0)
+    theta, omega, out = 0.0, 0.0, [0.0]
+    n = model.default_substeps(0.005)
+    for k in range(1, T.size):
+        theta, omega = model.advance(theta, omega, float(u[k - 1]), 0.005, n)
+        out.append(theta)
+    np.testing.assert_array_equal(out, model.simulate(T, u))
+    # from rest at the target nothing moves; a long hold settles on the target
+    assert model.advance(10.0, 0.0, 10.0, 0.3) == (10.0, 0.0)
+    assert model.advance(0.0, 0.0, 45.0, 2.0)[0] == pytest.approx(45.0, abs=1e-6)
+    with pytest.raises(ModelError):
+        model.advance(0.0, 0.0, 1.0, -0.1)
