@@ -1,10 +1,11 @@
 """Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
 
-from multibody._gaits import GaitResult, SineGait, run_gait, validation_gaits
+from multibody._gaits import GaitResult, SineGait, demo_gait, run_gait, validation_gaits
 from multibody._icf import IcfResult, icf_experiment
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
+from multibody._render import Recording, RenderSettings, render_clip, save_animation
 from multibody._sensors import PotentiometerModel, Sensors
 from multibody._settings import CONTACT_PRESETS, ContactSettings, SimSettings, SolverSettings
 from multibody._sim import RobotSim, build_robot
@@ -23,6 +24,8 @@ __all__ = [
     "PartInstance",
     "PartType",
     "PotentiometerModel",
+    "Recording",
+    "RenderSettings",
     "RobotSim",
     "Sensors",
     "ServoSpec",
@@ -34,10 +37,13 @@ __all__ = [
     "YAMOR_SERVO",
     "build_robot",
     "builtin_morphologies",
+    "demo_gait",
     "icf_experiment",
     "load_morphology",
     "parse_morphology",
+    "render_clip",
     "run_gait",
+    "save_animation",
     "validation_gaits",
     "y1_module",
     "yamor_module",

@@ -41,6 +41,10 @@ class BuiltSystem:
     marker_local: np.ndarray
     z_shift: float
     symbolic: list = field(default_factory=list)
+    # (body index, block vertices in the body frame, prism sides (0: box), RGB colour)
+    body_blocks: list[tuple[int, np.ndarray, int, tuple[float, float, float]]] = field(
+        default_factory=list
+    )
 
 
 def _block_inertia_com(b: Block) -> np.ndarray:
@@ -153,7 +157,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, -cs.ground_radius])
     )
     names, objs, nodes, refs, seg_body = [], [], [], [], {}
-    contacts, contact_body = [], []
+    contacts, contact_body, body_blocks = [], [], []
     for ci, cluster in enumerate(morph.clusters):
         t_body = poses[cluster[0]]
         items = []
@@ -164,6 +168,10 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
                 r = rel[:3, :3]
                 c = r @ np.asarray(b.center) + rel[:3, 3]
                 items.append((b.mass, c, r @ _block_inertia_com(b) @ r.T))
+                pt = morph.part(seg[0]).part_type
+                shade = 1.0 if seg[1] == "a" else 0.75  # the moving half a little darker
+                colour = tuple(shade * x for x in pt.color)
+                body_blocks.append((ci, b.vertices() @ r.T + rel[:3, 3], b.sides, colour))
                 pts = _select_corners(morph.part(seg[0]).part_type, b, poses[seg], cs)
                 local_pts.extend(list(pts @ rel[:3, :3].T + rel[:3, 3]))
             seg_body[seg] = ci
@@ -271,4 +279,5 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         marker_local,
         z_shift,
         symbolic,
+        body_blocks,
     )

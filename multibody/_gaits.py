@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from multibody._morphology import Morphology
 from multibody._sim import RobotSim
 from multibody.errors import SettingsError
 
@@ -141,3 +142,16 @@ def validation_gaits(name: str) -> tuple[SineGait, ...]:
             SineGait(amp, (0.0, -q, -np.pi, -3 * q, 0.0, -q), 1.0, name="wave reversed"),
         )
     raise SettingsError(f"no validation gaits for {name!r}; known: minibot, ybot, lizard")
+
+
+def demo_gait(morph: Morphology) -> SineGait:
+    """A gait to look at: the first validation gait if ``morph`` has them, else a 1 Hz wave.
+
+    The wave drives every joint with 0.5 rad and a phase lag of 90 deg from joint to joint.
+    """
+    try:
+        return validation_gaits(morph.name)[0]
+    except SettingsError:
+        n = len(morph.joint_names)
+        phase = tuple(-0.5 * np.pi * k for k in range(n))
+        return SineGait((0.5,) * n, phase, 1.0, name="wave")

@@ -264,6 +264,17 @@ class RobotSim:
         rot = np.asarray(mbs.GetNodeOutput(nd, _OV.RotationMatrix)).reshape(3, 3)
         return rot, np.asarray(mbs.GetNodeOutput(nd, _OV.Position))
 
+    def body_poses(self) -> np.ndarray:
+        """4x4 world poses of all bodies, shape (n_bodies, 4, 4) (positions in m)."""
+        out = np.tile(np.eye(4), (len(self._sys.body_nodes), 1, 1))
+        for bi in range(len(self._sys.body_nodes)):
+            out[bi, :3, :3], out[bi, :3, 3] = self.body_pose(bi)
+        return out
+
+    def block_geometry(self) -> tuple[tuple[int, np.ndarray, int, tuple[float, ...]], ...]:
+        """Drawable blocks: (body index, vertices in the body frame (m), prism sides, RGB)."""
+        return tuple((b, v.copy(), n, c) for b, v, n, c in self._sys.body_blocks)
+
     def marker_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Orientation relative to the start and position (m) of the marker point."""
         rot, pos = self.body_pose(self._sys.marker_body)
