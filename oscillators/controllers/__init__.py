@@ -8,7 +8,7 @@ runner (:meth:`Controller.make_instance`) and population evaluation
 (:meth:`Controller.simulate`). See ``docs/controllers.md``.
 """
 
-from .base import Controller
+from .base import DEFAULT_OPTIONS, Controller
 from .batch import BatchResult, simulate_population
 from .cpg import CpgController
 from .errors import ControllerError, ControllerParameterError, FitError
@@ -37,6 +37,7 @@ __all__ = [
     "LEVELS",
     "BatchResult",
     "Controller",
+    "DEFAULT_OPTIONS",
     "ControllerError",
     "ControllerInstance",
     "ControllerParameterError",

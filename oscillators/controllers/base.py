@@ -38,7 +38,13 @@ from .errors import ControllerParameterError
 from .servo import ServoLag, ServoLimits, servo_safe
 from .spec import ParameterLayout, ParameterSpec
 
-__all__ = ["Controller"]
+__all__ = ["Controller", "DEFAULT_OPTIONS"]
+
+#: Compiler settings of every controller unless given: the toolkit defaults plus
+#: ``-fno-semantic-interposition``, which lets gcc inline CasADi's helper functions
+#: (``casadi_fmax``, ``casadi_copy``, ...) inside the shared library instead of calling them
+#: through the PLT (measured 1.5x on the population block of the sinusoidal controller).
+DEFAULT_OPTIONS = CompileOptions(flags=(*CompileOptions().flags, "-fno-semantic-interposition"))
 
 
 def _module_names(modules: int | Sequence[str]) -> tuple[str, ...]:
@@ -64,7 +70,8 @@ class Controller:
     homogeneous
         One module parameter set cloned into every module (``True``) or one per module.
     options
-        Compiler settings passed to :func:`oscillators.compile_function`.
+        Compiler settings passed to :func:`oscillators.compile_function`
+        (default :data:`DEFAULT_OPTIONS`).
     """
 
     #: Short name used for compiled function names and benchmarks.
@@ -82,7 +89,7 @@ class Controller:
     ) -> None:
         self.modules = _module_names(modules)
         self.homogeneous = bool(homogeneous)
-        self.options = options
+        self.options = DEFAULT_OPTIONS if options is None else options
         g = list(self.global_specs())
         m = list(self.module_specs())
         specs = list(g)
