@@ -3,6 +3,7 @@
 from multibody._gaits import GaitResult, SineGait, demo_gait, run_gait, validation_gaits
 from multibody._icf import IcfResult, icf_experiment
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
+from multibody._monitor import CrawlTrace, monitored_crawl
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
 from multibody._render import Recording, RenderSettings, render_clip, save_animation
@@ -15,6 +16,7 @@ __all__ = [
     "CONTACT_PRESETS",
     "Connection",
     "ContactSettings",
+    "CrawlTrace",
     "FUTABA_S3003",
     "GaitResult",
     "IcfResult",
@@ -40,6 +42,7 @@ __all__ = [
     "demo_gait",
     "icf_experiment",
     "load_morphology",
+    "monitored_crawl",
     "parse_morphology",
     "render_clip",
     "run_gait",
