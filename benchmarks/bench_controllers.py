@@ -7,7 +7,8 @@ end after a warm-up call that compiles. Two numpy baselines run in the same proc
 
 * ``numpy`` (the speed-up target): the reference evaluated one parameter set at a time,
   numpy over the modules per step -- what a Python controller loop costs per candidate.
-  Measured on a subset of the population and expressed per evaluation.
+  Timed set by set on a subset of the population; the fastest set counts (best-of, like
+  the compiled side), expressed per evaluation.
 * ``numpy_vectorised``: the same reference vectorised over the whole population per step
   (a stronger baseline, printed for honesty).
 
@@ -82,24 +83,29 @@ def main() -> None:
     ap.add_argument("--population", type=int, default=1000)
     args = ap.parse_args()
     m, n_steps, dt = args.population, 1000, 0.01
-    n_single = 3 if args.quick else 25
+    n_single = 5 if args.quick else 25
     n_instance = 5_000 if args.quick else 20_000
-    repeat = 1 if args.quick else 3
+    repeat = 2 if args.quick else 3
+    repeat_v = 1 if args.quick else 3
     lim, plant = ServoLimits(max_rate=6.0), ServoLag(0.04)
     speedups = {}
     for name, c in controllers().items():
         ps = population(c, m)
         c.simulate(ps, 100, dt, lim, plant)  # compile the block and the population map
         t_c = best_of(lambda c=c, ps=ps: c.simulate(ps, n_steps, dt, lim, plant), repeat)
-        t_v = best_of(lambda c=c, ps=ps: numpy_reference_run(c, ps, n_steps, dt, lim, plant), 1)
-        t_s = best_of(
-            lambda c=c, ps=ps: [
-                numpy_reference_run(c, ps[k : k + 1], n_steps, dt, lim, plant)
-                for k in range(n_single)
-            ],
-            1,
+        t_v = best_of(
+            lambda c=c, ps=ps: numpy_reference_run(c, ps, n_steps, dt, lim, plant), repeat_v
         )
-        ev_c, ev_v, ev_s = m / t_c, m / t_v, n_single / t_s
+        # one set at a time; the fastest of n_single sets (the same best-of statistic as
+        # the compiled side: the numpy cost does not depend on the parameter values, the
+        # load of the shared machine does)
+        t_s = min(
+            best_of(
+                lambda c=c, p=ps[k : k + 1]: numpy_reference_run(c, p, n_steps, dt, lim, plant), 1
+            )
+            for k in range(n_single)
+        )
+        ev_c, ev_v, ev_s = m / t_c, m / t_v, 1.0 / t_s
         speedups[name] = ev_c / ev_s
         print(
             f"# {name:10s} compiled {ev_c:10.0f} eval/s | numpy per set {ev_s:8.1f} eval/s | "
