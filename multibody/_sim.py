@@ -52,6 +52,7 @@ class RobotSim:
             self._sys.mbs.systemData.GetODE2Coordinates(configuration=_CFG.Reference)
         ).copy()
         self._node_slices = [self._sys.mbs.GetNodeODE2Index(n) for n in self._sys.body_nodes]
+        self._node_idx = np.array([np.arange(i, i + 7) for i in self._node_slices])
         self.reset()
 
     # ------------------------------------------------------------------ properties
@@ -223,32 +224,31 @@ class RobotSim:
         self._check(where="advance")
 
     def _check(self, where: str) -> None:
-        v = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates_t())
-        q = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates())
-        for bi, idx in enumerate(self._node_slices):
-            vel = v[idx : idx + 3]
-            ok = np.all(np.isfinite(q[idx : idx + 7])) and np.all(np.isfinite(v[idx : idx + 7]))
-            speed = float(np.linalg.norm(vel)) if ok else np.inf
-            if not ok or speed > self.settings.max_speed:
-                raise SimulationDiverged(
-                    f"robot {self.morphology.name!r} diverged in {where} at t = {self.time:.4f} s: "
-                    f"body {self._sys.body_names[bi]!r} has speed {speed:.3g} m/s "
-                    f"(limit {self.settings.max_speed} m/s)",
-                    self.time,
-                    self._sys.body_names[bi],
-                )
-            w = self._angular_velocity(bi)
-            if np.linalg.norm(w) > self.settings.max_angular_speed:
-                raise SimulationDiverged(
-                    f"robot {self.morphology.name!r} diverged at t = {self.time:.4f} s: body "
-                    f"{self._sys.body_names[bi]!r} spins at {np.linalg.norm(w):.3g} rad/s",
-                    self.time,
-                    self._sys.body_names[bi],
-                )
+        """Raise :class:`SimulationDiverged` on NaN or a body faster than the limits.
 
-    def _angular_velocity(self, bi: int) -> np.ndarray:
-        return np.asarray(
-            self._sys.mbs.GetNodeOutput(self._sys.body_nodes[bi], _OV.AngularVelocity)
+        Vectorised over the bodies (this runs after every macro step): each body node holds
+        3 position and 4 Euler-parameter coordinates; for unit Euler parameters e,
+        |omega| = 2 |de/dt|.
+        """
+        v = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates_t())[self._node_idx]
+        q = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates())[self._node_idx]
+        finite = np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(v), axis=1)
+        speed = np.where(finite, np.linalg.norm(v[:, :3], axis=1), np.inf)
+        spin = np.where(finite, 2.0 * np.linalg.norm(v[:, 3:], axis=1), np.inf)
+        bad = (speed > self.settings.max_speed) | (spin > self.settings.max_angular_speed)
+        if not np.any(bad):
+            return
+        bi = int(np.argmax(bad))
+        body = self._sys.body_names[bi]
+        if speed[bi] > self.settings.max_speed:
+            what = f"has speed {speed[bi]:.3g} m/s (limit {self.settings.max_speed} m/s)"
+        else:
+            what = f"spins at {spin[bi]:.3g} rad/s (limit {self.settings.max_angular_speed} rad/s)"
+        raise SimulationDiverged(
+            f"robot {self.morphology.name!r} diverged in {where} at t = {self.time:.4f} s: "
+            f"body {body!r} {what}",
+            self.time,
+            body,
         )
 
     # ------------------------------------------------------------------ sensors
