@@ -1,8 +1,9 @@
 """Reference trajectories of every controller for one Y-bot parameter set.
 
 Sinusoidal (13 parameters), ffc (17) and tfc (25) Fourier, the CPG on a 4-module chain,
-and the two closed-loop controllers (neural oscillator, inverse sinusoid) running against
-a first-order servo lag standing in for the body. Writes ``references.png``,
+the feature waveform (dual halves off, 33) and the two closed-loop controllers (neural
+oscillator, inverse sinusoid) running against a first-order servo lag standing in for the
+body. Writes ``references.png``,
 ``references.csv`` and ``summary.json`` (per controller: parameter count, range per module,
 number of set-point changes).
 """
@@ -18,6 +19,8 @@ from _common import cli, save_csv, save_figure, save_json
 from oscillators import chain
 from oscillators.controllers import (
     CpgController,
+    Features,
+    FeatureWaveformController,
     FourierController,
     InverseSinusoidalController,
     NeuralOscillatorController,
@@ -71,6 +74,24 @@ def gaits() -> dict:
     p_neural = neural.parameters(w_in=2.0, b_h=0.1, w_out=-3.0, b_o=0.0, w_th=0.5)
     inv = InverseSinusoidalController(YBOT)
     p_inv = inv.parameters(A=0.7, O=0.0, f=1.0, delta=0.35)
+    # feature waveform without dual halves (1 + 4 x 8 = 33 parameters): a travelling
+    # triangle/sawtooth wave, heads in anti-phase, a squarer spine, a narrow tail pulse
+    wave = FeatureWaveformController(YBOT, Features(dual=False))
+    p_wave = wave.parameters(
+        {
+            "T": 1.0,
+            "A_up[head_l]": 0.6,
+            "A_up[head_r]": 0.6,
+            "C[head_r]": 0.5,
+            "A_up[spine]": 0.3,
+            "q_up[spine]": 0.4,
+            "C[spine]": 0.25,
+            "A_up[tail]": 0.8,
+            "E_up[tail]": 0.6,
+            "alpha_up[tail]": 0.6,
+            "C[tail]": 0.75,
+        }  # fmt: skip
+    )
     return {
         "sinusoidal": (sin, p_sin),
         "ffc": (ffc, p_ffc),
@@ -78,6 +99,7 @@ def gaits() -> dict:
         "cpg": (cpg, p_cpg),
         "neural": (neural, p_neural),
         "invsin": (inv, p_inv),
+        "waveform": (wave, p_wave),
     }
 
 

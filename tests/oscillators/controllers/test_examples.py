@@ -34,14 +34,15 @@ def test_waveform_families_example(tmp_path, load_example):
 def test_ybot_references_example(tmp_path, load_example):
     s = load_example("11_controllers_ybot_references.py").run(tmp_path, short=True)
     _files_written(tmp_path, ["references.png", "references.csv", "summary.json"], s)
-    assert set(s) == {"sinusoidal", "ffc", "tfc", "cpg", "neural", "invsin"}
+    assert set(s) == {"sinusoidal", "ffc", "tfc", "cpg", "neural", "invsin", "waveform"}
     assert s["sinusoidal"]["n_params"] == 13
     assert s["ffc"]["n_params"] == 17 and s["tfc"]["n_params"] == 25
+    assert s["waveform"]["n_params"] == 1 + 4 * 8
     assert all(max(abs(v) for v in x["max_rad"]) <= math.pi / 2 for x in s.values())
     assert s["neural"]["closed_loop"] and s["invsin"]["closed_loop"]
     # the CSV holds one column per controller and module (Y-bot: 4 modules) plus time
     header = (tmp_path / "references.csv").read_text().splitlines()[0].split(",")
-    assert len(header) == 1 + 6 * 4
+    assert len(header) == 1 + 7 * 4
 
 
 def test_fit_walking_example(tmp_path, load_example):
