@@ -1,11 +1,15 @@
 """Hardware side of the robot: the PC <-> board serial protocol and a simulated board.
 
-Subpackages and modules: :mod:`hardware.protocol` (ASCII frames of thesis 5.2.2 with an added
-CRC-16, codec, streaming decoder), :mod:`hardware.errors` (exception hierarchy). See
-``docs/hardware.md``. Depends on :mod:`identification` only (servo calibration).
+Modules: :mod:`hardware.protocol` (ASCII frames of thesis 5.2.2 with an added CRC-16, codec,
+streaming decoder), :mod:`hardware.transport` (pyserial ports/URLs, pseudo-terminals, frame
+link), :mod:`hardware.board` (simulated board on a thread behind a real serial channel),
+:mod:`hardware.client` (PC side), :mod:`hardware.errors` (exception hierarchy). They are
+imported on demand (``import hardware.board``); this module exports the errors only. See
+``docs/hardware.md``. Depends on :mod:`identification` only (servo model, calibration).
 """
 
 from hardware.errors import (
+    ConfigError,
     HardwareError,
     LinkError,
     MarkerNotFoundError,
@@ -15,6 +19,7 @@ from hardware.errors import (
 )
 
 __all__ = [
+    "ConfigError",
     "HardwareError",
     "LinkError",
     "MarkerNotFoundError",

@@ -11,6 +11,10 @@ class HardwareError(Exception):
     """Base class of every error raised by :mod:`hardware`."""
 
 
+class ConfigError(HardwareError):
+    """A configuration value is invalid (the message names the field and the value)."""
+
+
 class ProtocolError(HardwareError):
     """A message frame is malformed or cannot be encoded.
 
