@@ -10,7 +10,8 @@ Prints ``BENCH <name> <value>`` lines:
 * ``ybot_rtf_ratio_to_mujoco``        ybot_rtf / mujoco_ybot_rtf
 * ``<robot>_distance_error_vs_reference_pct``   max over the 4 validation gaits of
   |d_default - d_ref| / |d_ref| (xy crawl displacement; reference 0.5 ms, tol 1e-4)
-* ``ybot_sweep_rtf``, ``ybot_sweep_distance_error_vs_reference_pct``   the softer preset
+* ``ybot_sweep_rtf``, ``ybot_sweep_distance_error_vs_reference_pct``   the softer preset, its
+  error measured against the same (validated-contact) reference
 
 Usage: ``python benchmarks/bench_multibody.py [--quick]`` (quick: 3 s gaits, < 1 min).
 """
@@ -37,22 +38,29 @@ from multibody import (  # noqa: E402
 
 
 def rtf(name: str, settings: SimSettings, duration: float, repeats: int) -> float:
+    """Best-of-``repeats`` real-time factor of the first validation gait (wall clock)."""
     sim = build_robot(load_morphology(name), settings)
     gait = validation_gaits(name)[0]
     return max(run_gait(sim, gait, duration).real_time_factor for _ in range(repeats))
 
 
-def distance_error(name: str, settings: SimSettings, duration: float) -> tuple[float, list]:
-    morph = load_morphology(name)
-    fast = build_robot(morph, settings)
-    ref = build_robot(morph, SimSettings.reference(contact=settings.contact))
-    rows = []
-    for g in validation_gaits(name):
-        a = run_gait(fast, g, duration)
-        b = run_gait(ref, g, duration)
-        err = 100 * np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
-        rows.append((g.name, a.distance, b.distance, err))
-    return max(r[3] for r in rows), rows
+def displacements(name: str, settings: SimSettings, duration: float) -> list[np.ndarray]:
+    """xy crawl displacement (m) of every validation gait of ``name``."""
+    sim = build_robot(load_morphology(name), settings)
+    return [run_gait(sim, g, duration).displacement[:2] for g in validation_gaits(name)]
+
+
+def report_error(label: str, name: str, fast: list, ref: list) -> float:
+    """Print per-gait distances; return max_i |d_i - d_ref,i| / |d_ref,i| in percent."""
+    errs = []
+    for g, a, b in zip(validation_gaits(name), fast, ref, strict=True):
+        e = 100 * np.linalg.norm(a - b) / np.linalg.norm(b)
+        errs.append(e)
+        print(
+            f"# {name} {label} {g.name}: {np.linalg.norm(a):.4f} m vs reference "
+            f"{np.linalg.norm(b):.4f} m, error {e:.1f} %"
+        )
+    return max(errs)
 
 
 def main() -> None:
@@ -62,36 +70,27 @@ def main() -> None:
     dur = 3.0 if args.quick else 10.0
     rep = 1 if args.quick else 3
     default = SimSettings()
+    rtfs = {}
     for name in ("minibot", "ybot", "lizard"):
-        print(f"BENCH {name}_rtf {rtf(name, default, dur, rep):.2f}", flush=True)
-    ybot = rtf("ybot", default, dur, rep)
+        rtfs[name] = rtf(name, default, dur, rep)
+        print(f"BENCH {name}_rtf {rtfs[name]:.2f}", flush=True)
     mj = max(
         run_mujoco_gait(load_morphology("ybot"), validation_gaits("ybot")[0], dur)[0]
         for _ in range(rep)
     )
     print(f"BENCH mujoco_ybot_rtf {mj:.2f}")
-    print(f"BENCH ybot_rtf_ratio_to_mujoco {ybot / mj:.3f}")
+    print(f"BENCH ybot_rtf_ratio_to_mujoco {rtfs['ybot'] / mj:.3f}", flush=True)
+    # stiff small-step reference of the same body (validated default contact)
     names = ("ybot",) if args.quick else ("ybot", "minibot", "lizard")
+    ref = {name: displacements(name, SimSettings.reference(), dur) for name in names}
     for name in names:
-        err, rows = distance_error(name, default, dur)
-        for g, a, b, e in rows:
-            print(f"# {name} {g}: default {a:.4f} m, reference {b:.4f} m, error {e:.1f} %")
+        err = report_error("default", name, displacements(name, default, dur), ref[name])
         print(f"BENCH {name}_distance_error_vs_reference_pct {err:.2f}", flush=True)
+    # the softer "sweep" preset, against the validated reference (what optimisation winners face)
     sweep = SimSettings(contact="sweep")
     print(f"BENCH ybot_sweep_rtf {rtf('ybot', sweep, dur, rep):.2f}")
-    err, rows = distance_error("ybot", sweep, dur)
-    for g, a, b, e in rows:
-        print(f"# ybot sweep {g}: sweep {a:.4f} m, reference (sweep contact) {b:.4f} m, {e:.1f} %")
-    # the sweep preset against the validated default contact (what optimisation winners face)
-    morph = load_morphology("ybot")
-    s_sim, r_sim = build_robot(morph, sweep), build_robot(morph, SimSettings.reference())
-    worst = 0.0
-    for g in validation_gaits("ybot"):
-        a, b = run_gait(s_sim, g, dur), run_gait(r_sim, g, dur)
-        worst = max(
-            worst, 100 * np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
-        )
-    print(f"BENCH ybot_sweep_distance_error_vs_reference_pct {worst:.2f}")
+    err = report_error("sweep", "ybot", displacements("ybot", sweep, dur), ref["ybot"])
+    print(f"BENCH ybot_sweep_distance_error_vs_reference_pct {err:.2f}")
 
 
 if __name__ == "__main__":

@@ -7,23 +7,12 @@ are swapped. The held module's measured angle is summarised by its mean and SD. 
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from pathlib import Path
 
-from _common import _atomic, cli, save_figure, save_json
+from _common import cli, save_csv, save_figure, save_json
 
 from multibody import build_robot, icf_experiment, load_morphology
-
-
-def write_rows_csv(path: Path, header: list[str], rows: list[list]) -> Path:
-    """Write a small table atomically."""
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(header)
-    w.writerows(rows)
-    return _atomic(Path(path), lambda tmp: Path(tmp).write_text(buf.getvalue()))
 
 
 def bar_chart(labels, means, sds, title, path):
@@ -56,7 +45,7 @@ def run(out_dir: Path, short: bool = False) -> dict:
         ["head oscillates, tail held", "tail", head_osc.mean_deg[0], head_osc.sd_deg[0]],
         ["tail oscillates, head held", "head", tail_osc.mean_deg[0], tail_osc.sd_deg[0]],
     ]
-    write_rows_csv(out_dir / "icf_minibot.csv", ["experiment", "held", "mean_deg", "sd_deg"], rows)
+    save_csv(out_dir / "icf_minibot.csv", ["experiment", "held", "mean_deg", "sd_deg"], rows)
     bar_chart(
         ["head->tail", "tail->head"],
         [r[2] for r in rows],

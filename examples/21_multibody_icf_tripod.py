@@ -14,7 +14,7 @@ import math
 import sys
 from pathlib import Path
 
-from _common import cli, save_json
+from _common import cli, save_csv, save_json
 
 from multibody import SimSettings, build_robot, icf_experiment, load_morphology
 
@@ -25,27 +25,37 @@ def _helpers():
     mod = importlib.util.module_from_spec(spec)
     sys.modules.setdefault("_icf_minibot", mod)
     spec.loader.exec_module(mod)
-    return mod.write_rows_csv, mod.bar_chart
+    return mod.bar_chart
 
 
 def run(out_dir: Path, short: bool = False) -> dict:
     """Run the Tripod ICF experiments; write CSV + PNG + JSON; return the summary."""
-    write_rows_csv, bar_chart = _helpers()
+    bar_chart = _helpers()
     out_dir = Path(out_dir)
     duration = 4.0 if short else 20.0
     a = math.pi / 4
     morph = load_morphology("tripod")
     sim = build_robot(morph)
+    cof0 = sim.settings.cof
+    runs = {}  # (M2 phase in deg, COF) -> result of M1 and M2 oscillating; each run done once
+
+    def pair(phase_deg: float, cof: float):
+        if (phase_deg, cof) not in runs:
+            robot = sim if cof == cof0 else build_robot(morph, SimSettings(cof=cof))
+            ph = {"m2": math.radians(phase_deg)}
+            runs[phase_deg, cof] = icf_experiment(robot, {"m1": a, "m2": a}, ph, duration=duration)
+        return runs[phase_deg, cof]
+
     cases = {
-        "in phase": icf_experiment(sim, {"m1": a, "m2": a}, duration=duration),
-        "anti-phase": icf_experiment(sim, {"m1": a, "m2": a}, {"m2": math.pi}, duration=duration),
+        "in phase": pair(0, cof0),
+        "anti-phase": pair(180, cof0),
         "M1 alone": icf_experiment(sim, {"m1": a}, duration=duration),
     }
     rows = []
     for label, r in cases.items():
         for name, m, s in zip(r.held, r.mean_deg, r.sd_deg, strict=True):
             rows.append([label, name, m, s])
-    write_rows_csv(out_dir / "icf_tripod_cases.csv", ["case", "held", "mean_deg", "sd_deg"], rows)
+    save_csv(out_dir / "icf_tripod_cases.csv", ["case", "held", "mean_deg", "sd_deg"], rows)
     m3 = [
         (label, r.mean_deg[r.held.index("m3")], r.sd_deg[r.held.index("m3")])
         for label, r in cases.items()
@@ -59,14 +69,9 @@ def run(out_dir: Path, short: bool = False) -> dict:
     )
 
     phases = (0, 90, 180) if short else (0, 30, 60, 90, 120, 150, 180)
-    sweep = [
-        (p, icf_experiment(sim, {"m1": a, "m2": a}, {"m2": math.radians(p)}, duration=duration))
-        for p in phases
-    ]
+    sweep = [(p, pair(p, cof0)) for p in phases]
     prow = [[p, r.mean_deg[0], r.sd_deg[0]] for p, r in sweep]
-    write_rows_csv(
-        out_dir / "icf_tripod_phase.csv", ["phase_deg", "m3_mean_deg", "m3_sd_deg"], prow
-    )
+    save_csv(out_dir / "icf_tripod_phase.csv", ["phase_deg", "m3_mean_deg", "m3_sd_deg"], prow)
     bar_chart(
         [f"{p} deg" for p, *_ in prow],
         [r[1] for r in prow],
@@ -78,11 +83,9 @@ def run(out_dir: Path, short: bool = False) -> dict:
     cofs = (0.2, 0.8) if short else (0.2, 0.4, 0.6, 0.8, 1.0, 1.2)
     crow = []
     for c in cofs:
-        r = icf_experiment(
-            build_robot(morph, SimSettings(cof=c)), {"m1": a, "m2": a}, duration=duration
-        )
+        r = pair(0, c)
         crow.append([c, r.mean_deg[0], r.sd_deg[0]])
-    write_rows_csv(out_dir / "icf_tripod_cof.csv", ["cof", "m3_mean_deg", "m3_sd_deg"], crow)
+    save_csv(out_dir / "icf_tripod_cof.csv", ["cof", "m3_mean_deg", "m3_sd_deg"], crow)
     bar_chart(
         [f"COF {c}" for c, *_ in crow],
         [r[1] for r in crow],

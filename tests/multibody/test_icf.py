@@ -2,33 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
-import sys
-from pathlib import Path
 
 import pytest
 
 from multibody import SettingsError, build_robot, icf_experiment, load_morphology
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
-
-def _load(name):
-    sys.path.insert(0, str(EXAMPLES))
-    try:
-        spec = importlib.util.spec_from_file_location(name[:-3], EXAMPLES / name)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        return mod
-    finally:
-        sys.path.remove(str(EXAMPLES))
-
-
-def test_minibot_icf_asymmetry(tmp_path):
+def test_minibot_icf_asymmetry(tmp_path, load_example):
     """Tail oscillating moves the held Head more than the other way round (thesis: ~2x)."""
-    s = _load("20_multibody_icf_minibot.py").run(tmp_path, short=True)
+    s = load_example("20_multibody_icf_minibot.py").run(tmp_path, short=True)
     assert s["tail_on_head_sd_deg"] > 1.2 * s["head_on_tail_sd_deg"]
     assert s["head_on_tail_sd_deg"] > 0.05  # the held module does move
     for f in ("icf_minibot.csv", "icf_minibot.png", "icf_minibot_summary.json"):
@@ -36,8 +20,8 @@ def test_minibot_icf_asymmetry(tmp_path):
     assert json.loads((tmp_path / "icf_minibot_summary.json").read_text())["duration_s"] == 5.0
 
 
-def test_tripod_icf_in_phase_exceeds_anti_phase(tmp_path):
-    s = _load("21_multibody_icf_tripod.py").run(tmp_path, short=True)
+def test_tripod_icf_in_phase_exceeds_anti_phase(tmp_path, load_example):
+    s = load_example("21_multibody_icf_tripod.py").run(tmp_path, short=True)
     assert s["m3_sd_in_phase_deg"] > 2.0 * s["m3_sd_anti_phase_deg"]
     sweep = s["phase_sweep"]
     assert sweep["0"]["sd_deg"] > sweep["90"]["sd_deg"] > sweep["180"]["sd_deg"]
