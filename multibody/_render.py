@@ -37,7 +37,8 @@ class RenderSettings:
     elevation, azimuth : float
         Camera elevation and azimuth, deg.
     view_radius : float
-        Half width of the field of view around the robot's centre, m.
+        Smallest half width of the field of view around the robot's centroid, m (widened to
+        fit the whole robot).
     trail : bool
         Draw the path of the marker point.
     """
@@ -145,8 +146,15 @@ class Recording:
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.pane.fill = False
         markers = np.asarray(self.markers)
-        r = rs.view_radius
-        lo, hi = markers[:, :2].min(axis=0) - 2 * r, markers[:, :2].max(axis=0) + 2 * r
+        # view centred on the robot's centroid, wide enough for the whole robot at the start
+        centres = np.array(
+            [np.vstack(self.block_vertices(k)).mean(axis=0) for k in range(len(self))]
+        )
+        v0 = np.vstack(self.block_vertices(0))
+        r = max(
+            rs.view_radius, 1.1 * float(np.linalg.norm(v0[:, :2] - centres[0, :2], axis=1).max())
+        )
+        lo, hi = centres[:, :2].min(axis=0) - 2 * r, centres[:, :2].max(axis=0) + 2 * r
         for x in np.arange(np.floor(lo[0] / 0.05) * 0.05, hi[0], 0.05):  # 5 cm ground grid
             ax.plot([x, x], [lo[1], hi[1]], [0.0, 0.0], color="0.6", lw=0.5)
         for y in np.arange(np.floor(lo[1] / 0.05) * 0.05, hi[1], 0.05):
@@ -173,8 +181,8 @@ class Recording:
                     shades.append(np.clip(c * (0.45 + 0.55 * max(0.0, float(n @ light))), 0, 1))
             poly.set_verts(verts)
             poly.set_facecolor(shades)
-            m = markers[k]
-            ax.set(xlim=(m[0] - r, m[0] + r), ylim=(m[1] - r, m[1] + r), zlim=(0.0, r))
+            c = centres[k]
+            ax.set(xlim=(c[0] - r, c[0] + r), ylim=(c[1] - r, c[1] + r), zlim=(0.0, r))
             if rs.trail:
                 trail.set_data_3d(markers[: k + 1, 0], markers[: k + 1, 1], 0 * markers[: k + 1, 2])
             title.set_text(f"{self.name}   t = {self.times[k]:.2f} s")
