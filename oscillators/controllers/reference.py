@@ -19,7 +19,7 @@ from .inverse import InverseSinusoidalController, inverse_sinusoid
 from .neural import NeuralOscillatorController
 from .servo import ServoLag, ServoLimits
 from .sinusoidal import SinusoidalController
-from .waveform import FULL_NAMES, feature_waveform
+from .waveform import feature_waveform
 from .waveform_controller import FeatureWaveformController
 
 __all__ = ["numpy_reference_run"]
@@ -85,10 +85,7 @@ def _make_update(c: Controller, ps: np.ndarray, lo: np.ndarray, hi: np.ndarray):
 
         return tuple(np.zeros((mm, n)) for _ in range(5)), update
     if isinstance(c, FeatureWaveformController):
-        full = np.stack([np.asarray(c.compiled_prepare(p)).ravel() for p in ps])
-        period = full[:, :1]
-        jp = full[:, 1:].reshape(mm, n, len(FULL_NAMES)).transpose(2, 0, 1).copy()
-        jp[FULL_NAMES.index("D")] *= period
+        jp = np.stack([c.joint_parameters(p) for p in ps]).transpose(2, 0, 1)  # (13, M, N)
 
         def update(s, t, dt, y):
             return s, feature_waveform(t, jp)

@@ -112,5 +112,5 @@ class WalkingController(FeatureWaveformController):
         """The 131-value (full-level) vector of a reduced one (numpy, validated)."""
         return self.walk_matrix @ self.layout.validate(reduced)
 
-    def _expand(self, p):
-        return self._expand_from(ca.mtimes(ca.DM(self.walk_matrix), p))
+    def _to_own_layout(self, p):
+        return ca.mtimes(ca.DM(self.walk_matrix), p)

@@ -27,6 +27,9 @@ B, C, D``).
 
 The same formula serves numpy (:func:`feature_waveform`) and CasADi
 (:func:`feature_waveform_sx`) through a tiny operations shim, so the two cannot drift apart.
+It is evaluated from 15 derived values per joint (:func:`derive`: the reciprocals of
+``alpha``, ``p``, ``1 - p``, ``D`` and ``A / q``), so the compiled controllers, which derive
+them once per parameter set, run a step without a single division.
 """
 
 from __future__ import annotations
@@ -159,24 +162,39 @@ class _CasadiOps:
     minimum, maximum, floor = staticmethod(ca.fmin), staticmethod(ca.fmax), staticmethod(ca.floor)
 
 
-def _lobe(s, amp, e, alpha, gamma, q, ops):
+#: Values per joint of the derived form used by the evaluation (see :func:`derive`).
+N_DERIVED = 15
+
+
+def derive(full):
+    """The 13 full values -> the 15 derived ones the evaluation uses (all divisions here).
+
+    Per lobe ``[gamma (1 - alpha), 1 / alpha, 1 / p, 1 / (1 - p), q, A / q]`` with
+    ``p = (1 + E) / 2`` (upper, then lower), then ``[B, C, 1 / D]``. Computed once per
+    parameter set (in the controller's ``prepare``), so a step has no division.
+    """
+    a_u, a_d, e_u, e_d, al_u, al_d, g_u, g_d, q_u, q_d, b, c, d = full
+
+    def lobe(amp, e, alpha, gamma, q):
+        return [gamma * (1 - alpha), 1 / alpha, 2 / (1 + e), 2 / (1 - e), q, amp / q]
+
+    return [*lobe(a_u, e_u, al_u, g_u, q_u), *lobe(a_d, e_d, al_d, g_d, q_d), b, c, 1 / d]
+
+
+def _lobe(s, s0, inv_alpha, inv_p, inv_1mp, q, amp_q, ops):
     # v = clip((s - gamma (1 - alpha)) / alpha, 0, 1)
-    v = ops.minimum(ops.maximum((s - gamma * (1 - alpha)) / alpha, 0.0), 1.0)
-    p = (1 + e) / 2
+    v = ops.minimum(ops.maximum((s - s0) * inv_alpha, 0.0), 1.0)
     # tri = min(v / p, (1 - v) / (1 - p));  lobe = A min(tri, q) / q
-    tri = ops.minimum(v / p, (1 - v) / (1 - p))
-    return amp * ops.minimum(tri, q) / q
+    tri = ops.minimum(v * inv_p, (1 - v) * inv_1mp)
+    return amp_q * ops.minimum(tri, q)
 
 
-def _waveform(t, f, ops):
-    a_u, a_d, e_u, e_d, al_u, al_d, g_u, g_d, q_u, q_d, b, c, d = f
-    x = (t - c) / d
+def _evaluate_derived(t, g, ops):
+    """The waveform at ``t`` from the derived values ``g`` (:func:`derive`)."""
+    b, c, inv_d = g[12:15]
+    x = (t - c) * inv_d
     u = x - ops.floor(x)
-    return (
-        b
-        + _lobe(2 * u, a_u, e_u, al_u, g_u, q_u, ops)
-        - _lobe(2 * u - 1, a_d, e_d, al_d, g_d, q_d, ops)
-    )
+    return b + _lobe(2 * u, *g[0:6], ops) - _lobe(2 * u - 1, *g[6:12], ops)
 
 
 def feature_waveform(t: np.ndarray | float, full: np.ndarray) -> np.ndarray:
@@ -191,9 +209,15 @@ def feature_waveform(t: np.ndarray | float, full: np.ndarray) -> np.ndarray:
         q_down, B, C, D`` (see :data:`FULL_NAMES`); each may also be an array broadcasting
         against ``t`` (e.g. one column per joint).
     """
-    return _waveform(np.asarray(t, dtype=float), [np.asarray(v) for v in full], _NumpyOps)
+    g = derive([np.asarray(v, dtype=float) for v in full])
+    return _evaluate_derived(np.asarray(t, dtype=float), g, _NumpyOps)
 
 
 def feature_waveform_sx(t: ca.SX, full: ca.SX) -> ca.SX:
     """Symbolic :func:`feature_waveform`; ``full`` is an SX vector of 13 entries."""
-    return _waveform(t, [full[k] for k in range(len(FULL_NAMES))], _CasadiOps)
+    return derived_waveform_sx(t, derive([full[k] for k in range(len(FULL_NAMES))]))
+
+
+def derived_waveform_sx(t: ca.SX, derived) -> ca.SX:
+    """Symbolic waveform from the 15 derived values of :func:`derive` (no division)."""
+    return _evaluate_derived(t, derived, _CasadiOps)

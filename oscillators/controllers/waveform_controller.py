@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
@@ -10,7 +11,15 @@ import numpy as np
 from ..compile import CompileOptions
 from .base import Controller
 from .spec import ParameterSpec
-from .waveform import FULL_NAMES, Features, feature_layout, feature_map, feature_waveform_sx
+from .waveform import (
+    FULL_NAMES,
+    N_DERIVED,
+    Features,
+    derive,
+    derived_waveform_sx,
+    feature_layout,
+    feature_map,
+)
 
 __all__ = ["FeatureWaveformController"]
 
@@ -63,32 +72,36 @@ class FeatureWaveformController(Controller):
         return specs
 
     def _n_internal(self) -> int:
-        return 1 + len(FULL_NAMES) * self.n_modules
+        return N_DERIVED * self.n_modules
 
-    def _expand_from(self, p: ca.SX) -> ca.SX:
-        """Internal ``[T, full_0 (13), full_1, ...]`` from this class's own layout."""
+    def _full_from(self, p):
+        """``(13, N)`` full waveform values per joint (``D`` in s) from this class's layout."""
         g, mat = self.split(p)
         # full_j = M p_j + c  (neutral values for switched-off features)
         full = ca.mtimes(ca.DM(self._m), mat) + ca.repmat(ca.DM(self._c), 1, self.n_modules)
-        return ca.vertcat(g[0], ca.vec(full))
+        # the joint's period is ratio x common period
+        return ca.vertcat(full[:_IDX_D, :], full[_IDX_D, :] * g[0], full[_IDX_D + 1 :, :])
+
+    def _to_own_layout(self, p):
+        """Hook: this class's parameter vector from the user's (walking: the symmetry map)."""
+        return p
 
     def _expand(self, p):
-        return self._expand_from(p)
+        full = self._full_from(self._to_own_layout(p))
+        rows = derive([full[k, :] for k in range(len(FULL_NAMES))])
+        return ca.vec(ca.vertcat(*rows))  # derived values, joint by joint
 
     def _update(self, x, q, t, dt, y, lim):
-        period = q[0]
-        full = ca.reshape(q[1:], len(FULL_NAMES), self.n_modules)
-        out = []
-        for j in range(self.n_modules):
-            col = full[:, j]
-            # the joint's period is ratio x common period
-            col = ca.vertcat(col[:_IDX_D], col[_IDX_D] * period)
-            out.append(feature_waveform_sx(t, col))
+        g = ca.reshape(q, N_DERIVED, self.n_modules)
+        out = [derived_waveform_sx(t, [g[k, j] for k in range(N_DERIVED)])
+               for j in range(self.n_modules)]  # fmt: skip
         return x, ca.vertcat(*out)
+
+    @cached_property
+    def _full_function(self) -> ca.Function:
+        p = ca.SX.sym("p", self.n_params)
+        return ca.Function("full", [p], [self._full_from(self._to_own_layout(p))])
 
     def joint_parameters(self, params: np.ndarray) -> np.ndarray:
         """The 13 full waveform values per joint (``D`` in s), shape ``(N, 13)``."""
-        q = self.prepare(params)
-        full = q[1:].reshape(self.n_modules, len(FULL_NAMES)).copy()
-        full[:, _IDX_D] *= q[0]
-        return full
+        return np.asarray(self._full_function(self.layout.validate(params))).T.copy()
