@@ -11,6 +11,7 @@ it stays monotonic and invertible for any input.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -70,9 +71,17 @@ class PolynomialMap:
         """Polynomial degree."""
         return len(self.coefficients) - 1
 
-    @property
+    @cached_property
     def _poly(self) -> Polynomial:
         return Polynomial(self.coefficients)
+
+    @cached_property
+    def _dpoly(self) -> Polynomial:
+        return self._poly.deriv()
+
+    @cached_property
+    def _end_slopes(self) -> tuple[float, float]:
+        return float(self.slope(self.reading_min)), float(self.slope(self.reading_max))
 
     def _u(self, reading: ArrayLike) -> NDArray[np.float64]:
         return (np.asarray(reading, dtype=float) - self.reading_mean) / self.reading_scale
@@ -88,7 +97,7 @@ class PolynomialMap:
         p = np.asarray(reading, dtype=float)
         lo, hi = self.reading_min, self.reading_max
         inside = self._poly(self._u(np.clip(p, lo, hi)))
-        slope_lo, slope_hi = self.slope(lo), self.slope(hi)
+        slope_lo, slope_hi = self._end_slopes
         return (
             inside
             + np.where(p < lo, slope_lo * (p - lo), 0.0)
@@ -97,7 +106,7 @@ class PolynomialMap:
 
     def slope(self, reading: ArrayLike) -> NDArray[np.float64] | float:
         """Derivative dS/dP (deg/count) of the polynomial at ``reading``."""
-        value = self._poly.deriv()(self._u(reading)) / self.reading_scale
+        value = self._dpoly(self._u(reading)) / self.reading_scale
         return float(value) if np.ndim(value) == 0 else value
 
     def reading_to_angle(
@@ -143,9 +152,9 @@ class PolynomialMap:
         sign = 1.0 if s_hi > s_lo else -1.0
         a = np.full(target.shape, lo)
         b = np.full(target.shape, hi)
-        for _ in range(64):
+        for _ in range(64):  # mid stays inside the range: the polynomial itself is the map
             mid = 0.5 * (a + b)
-            below = sign * (self._core(mid) - target) < 0
+            below = sign * (self._poly(self._u(mid)) - target) < 0
             a = np.where(below, mid, a)
             b = np.where(below, b, mid)
         out = 0.5 * (a + b)
