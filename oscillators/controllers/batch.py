@@ -1,9 +1,11 @@
 """Batch evaluation of a controller over a population, in closed loop with a servo lag.
 
 A block of ``chunk`` steps of ``[controller step; servo lag]`` is accumulated with
-CasADi's ``mapaccum`` and mapped over the population on threads; the whole block runs in
-compiled C. Open-loop controllers ignore the measured positions, so the lag only adds a
-few flops; closed-loop ones (neural oscillator, inverse sinusoid) see the lag's output.
+CasADi's ``mapaccum`` and mapped over the population (serially by default: CasADi's
+thread map measured ~3x slower on the shared 2-core machine; ``threads > 1`` opts in);
+the whole block runs in compiled C. Open-loop controllers ignore the measured positions,
+so the lag only adds a few flops; closed-loop ones (neural oscillator, inverse sinusoid)
+see the lag's output.
 """
 
 from __future__ import annotations
@@ -81,7 +83,8 @@ def population_function(controller, n: int, m: int, threads: int = 1) -> ca.Func
         blk = cache[bkey]
         # inputs 2..5 (t, dt, lim, a) are shared by every member
         if threads > 1:
-            cache[key] = blk.map(f"{blk.name()}_pop", "thread", m, [2, 3, 4, 5], [])
+            opts = {"max_num_threads": threads}
+            cache[key] = blk.map(f"{blk.name()}_pop", "thread", m, [2, 3, 4, 5], [], opts)
         else:
             cache[key] = blk.map(f"{blk.name()}_pops", "serial", m, [2, 3, 4, 5], [])
     return cache[key]

@@ -92,3 +92,11 @@ def test_servo_lag_error_never_goes_subnormal(controllers):
     y = res.measured[0, :, 0]
     assert np.any(y == 0) and y.max() > 0.9
     assert not np.any((y != 0) & (np.abs(y) < 1e-285))
+
+
+def test_threaded_population_map_equals_serial(controllers):
+    c = controllers["neural"]
+    ps = random_population(c, 6, seed=3)
+    a = c.simulate(ps, 200, plant=ServoLag(0.04), threads=2).setpoints
+    b = c.simulate(ps, 200, plant=ServoLag(0.04)).setpoints
+    np.testing.assert_array_equal(a, b)
