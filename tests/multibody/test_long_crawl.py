@@ -16,18 +16,18 @@ EXAMPLE = "22_multibody_long_crawl.py"
 def _assert_stable(summary: dict) -> None:
     for name, run in summary["runs"].items():
         assert run["checks"] == dict.fromkeys(run["checks"], True), f"{name}: {run}"
-        assert run["distance_m"] > 0.05, f"{name} barely crawls"
+        assert run["distance_m"] > 0.01 * run["duration_s"], f"{name} barely crawls"
         assert run["max_penetration_m"] > 1e-6  # it does stand on its contacts
 
 
 def test_long_crawl_example_short(tmp_path, load_example):
     s = load_example(EXAMPLE).run(tmp_path, short=True)
     _assert_stable(s)
-    assert s["all_ok"] and s["duration_s"] == 10.0
+    assert s["all_ok"] and s["duration_s"] == 6.0
     for f in ("long_crawl_minibot.csv", "long_crawl.png", "long_crawl_summary.json"):
         assert (tmp_path / f).stat().st_size > 100
     table = np.loadtxt(tmp_path / "long_crawl_minibot.csv", delimiter=",", skiprows=1)
-    assert table.shape == (101, 8)
+    assert table.shape == (61, 8)
     assert json.loads((tmp_path / "long_crawl_summary.json").read_text())["all_ok"]
 
 

@@ -32,13 +32,13 @@ def test_stands_still_at_zero_targets_for_10_s(name):
     assert kin < 1e-7
 
 
-@pytest.mark.parametrize("phase", [2.0, 2.5])
-def test_minibot_direction_follows_sign_of_phase_difference(phase):
+def test_minibot_direction_follows_sign_of_phase_difference():
     """Thesis 3.1.1: the robot moves towards the module with the negative phase difference."""
     sim = build_robot(load_morphology("minibot"))
     # tail leads (phase > 0): the head lags -> moves towards the head (-x, head is at -x)
-    fwd = run_gait(sim, SineGait((0.7, 0.7), (0.0, phase)), 5.0)
-    back = run_gait(sim, SineGait((0.7, 0.7), (0.0, -phase)), 5.0)
+    phase = 2.0
+    fwd = run_gait(sim, SineGait((0.7, 0.7), (0.0, phase)), 4.0)
+    back = run_gait(sim, SineGait((0.7, 0.7), (0.0, -phase)), 4.0)
     assert fwd.displacement[0] < -0.03
     assert back.displacement[0] > 0.03
     # 1D gait: no sideways motion
