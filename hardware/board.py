@@ -197,11 +197,15 @@ class SimulatedBoard:
         plant: ServoPlant | None = None,
     ) -> None:
         self.config = config or BoardConfig()
-        if self.config.report == "counts" and calibration is None:
-            raise ConfigError("BoardConfig.report='counts' needs a calibration")
-        if calibration is not None and not calibration.pooled:
-            for a in self.config.addresses:
-                calibration.map_for(str(a))  # fails early, naming the missing servo
+        try:
+            if self.config.report == "counts" and calibration is None:
+                raise ConfigError("BoardConfig.report='counts' needs a calibration")
+            if calibration is not None and not calibration.pooled:
+                for a in self.config.addresses:
+                    calibration.map_for(str(a))  # fails early, naming the missing servo
+        except Exception:
+            channel.close()  # the board owns the channel, also when it cannot start
+            raise
         self.calibration = calibration
         self.plant = plant or ServoBank(
             self.config.addresses, self.config.servo, self.config.initial_angle_deg

@@ -37,11 +37,17 @@ def calibration():
 def test_time_requests_follow_the_wall_clock_across_the_rollover():
     config = BoardConfig(addresses=(1,), clock_start_us=UINT32_MOD - 150_000)
     with SimulatedBoard.on_pty(config) as board, BoardClient(board.device) as client:
-        t0, first = time.monotonic(), client.board_time_us()
+        before_1 = time.monotonic()
+        first = client.board_time_us()
+        after_1 = time.monotonic()
         time.sleep(0.3)
-        second, t1 = client.board_time_us(), time.monotonic()
+        before_2 = time.monotonic()
+        second = client.board_time_us()
+        after_2 = time.monotonic()
     assert second < first  # the 32-bit clock wrapped
-    assert elapsed_us(second, first) == pytest.approx((t1 - t0) * 1e6, abs=60_000)
+    # each board time was taken between its request and its reply, whatever the load
+    elapsed = elapsed_us(second, first) * 1e-6
+    assert before_2 - after_1 - 1e-3 <= elapsed <= after_2 - before_1 + 1e-3
 
 
 def test_positions_in_request_order_with_read_offsets(board_and_client):
