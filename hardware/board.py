@@ -201,9 +201,13 @@ class SimulatedBoard:
             if self.config.report == "counts" and calibration is None:
                 raise ConfigError("BoardConfig.report='counts' needs a calibration")
             if calibration is not None and not calibration.pooled:
-                for a in self.config.addresses:
-                    calibration.map_for(str(a))  # fails early, naming the missing servo
-        except Exception:
+                missing = [a for a in self.config.addresses if str(a) not in calibration.maps]
+                if missing:
+                    raise ConfigError(
+                        f"the per-servo calibration has servos {calibration.servos}, not the "
+                        f"board addresses {missing}; calibrate them or use a pooled calibration"
+                    )
+        except ConfigError:
             channel.close()  # the board owns the channel, also when it cannot start
             raise
         self.calibration = calibration

@@ -163,5 +163,8 @@ def test_bad_configuration(calibration):
         BoardConfig(initial_angle_deg=200.0)
     with pytest.raises(ConfigError, match="needs a calibration"):
         SimulatedBoard.on_pty(BoardConfig(report="counts"))
+    per_servo = fit_calibration(synthesize_sweeps(seed=3), CalibrationConfig(per_servo=True))
+    with pytest.raises(ConfigError, match=r"board addresses \[7\]"):
+        SimulatedBoard.on_pty(BoardConfig(addresses=(0, 7)), calibration=per_servo)
     with BoardClient("loop://") as client, pytest.raises(LinkError, match="at least one"):
         client.actuate({})
