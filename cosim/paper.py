@@ -10,9 +10,15 @@ Both run the 5-oscillator chain (omega = pi/2 rad/s, w = 5, Euler 10 ms, travell
 through :class:`~cosim.links.Link` objects. Either the chain runs alone (phases straight from
 the oscillators' states) or the YaMoR snake body (Exudyn) is in the loop: the modules'
 set-points drive its servos and the phases are taken from the *measured* joint angles (their
-peaks). The body's desired lags are the ones it shows with a message at every step and no
-delay (:func:`body_reference_lags`), because the servos under ground contact add a
-joint-dependent lag of their own.
+peaks). The servos under ground contact add a joint-dependent lag of their own, which also
+drifts slowly (by ~0.1 rad over a minute) as the snake's contact configuration changes, so
+the body has no fixed desired lags:
+
+* Fig. 8 with the body: the measured lags have converged once the oscillators have converged
+  and the joint lags stay within ``tol`` of the lags the body settles to (their circular
+  mean over the last ``settle_cycles`` cycles of the trial).
+* Fig. 9 with the body: the error is against the same body, from the same start, over the
+  same time, with a message every step and no delay (:func:`body_reference_lags`).
 
 A convergence trial stops early once the lags have stayed within tolerance for
 ``settle_cycles`` cycles (the run is advanced in chunks of the same master, so stopping
@@ -185,7 +191,6 @@ def convergence_trial(
     seed: int,
     max_duration: float = 120.0,
     body: bool = False,
-    body_lags: np.ndarray | None = None,
     tol: float = 0.1,
     settle_cycles: float = 2.0,
 ) -> float:
@@ -204,10 +209,8 @@ def convergence_trial(
     max_duration
         Longest simulated time (s).
     body
-        Put the snake body in the loop (phases from the measured joint angles).
-    body_lags
-        Desired joint lags for ``body=True`` (rad, per pair), from
-        :func:`body_reference_lags`; ``None`` uses the oscillators' desired lags.
+        Put the snake body in the loop: count until the oscillators have converged *and* the
+        measured joint lags stay within ``tol`` of the lags the body settles to.
     tol
         Tolerance on every pair's lag error (rad), 0.1 in the paper.
     settle_cycles
@@ -219,7 +222,7 @@ def convergence_trial(
         Cycles (periods of ``setup``) from t = 0 until the lags stay within ``tol``.
     """
     link = LinkSettings(period=comm_steps * setup.dt, policy=policy)
-    desired = [setup.lag] * (setup.n - 1) if body_lags is None else list(body_lags)
+    desired = [setup.lag] * (setup.n - 1)
     trial = _Trial(setup, setup.initial_state("random", seed), link, body, seed)
     chunk = settle_cycles * setup.period
     done = 0.0
@@ -228,30 +231,45 @@ def convergence_trial(
             step = min(chunk, max_duration - done)
             t, phi, q = trial.advance(step)
             done += step
+            osc = _settled(phases_from_states(t, phi), setup, desired, tol, chunk)
+            if osc is None:
+                continue
+            if not body:
+                return osc
             try:
-                ph = _phases(setup, t, phi, q)
+                ph = joint_phases(t, q)
             except AnalysisError:  # fewer than two joint peaks yet
                 continue
-            if ph.t.size < 2:
+            if ph.t.size < 2 or ph.t[-1] - ph.t[0] < chunk:
                 continue
-            conv = cycles_to_converge(ph, setup.pairs, desired, setup.frequency, tol)
-            if conv.converged and ph.t[-1] - (ph.t[0] + conv.time) >= chunk - 1e-9:
-                # count from t = 0, not from the first joint peak
-                return float((ph.t[0] + conv.time) * setup.frequency)
+            final = _tail_lags(setup, ph, chunk)
+            found = _settled(ph, setup, final, tol, chunk)
+            if found is not None:
+                return found
     finally:
         trial.close()
     return float("inf")
 
 
-def body_reference_lags(setup: ChainSetup, duration: float = 12.0) -> np.ndarray:
-    """Steady joint lags (rad) of the body with a message every step and no delay.
+def _settled(ph: PhaseData, setup: ChainSetup, desired, tol: float, hold: float) -> float | None:
+    """Cycles from t = 0 to convergence if the lags then stayed within ``tol`` for ``hold`` s."""
+    conv = cycles_to_converge(ph, setup.pairs, desired, setup.frequency, tol)
+    if conv.converged and ph.t[-1] - (ph.t[0] + conv.time) >= hold - 1e-9:
+        return float((ph.t[0] + conv.time) * setup.frequency)
+    return None
 
-    The CPG starts on its limit cycle (``"locked"``) so only the body's own transient has to
-    die out; the lags are the circular mean over the last ``duration / 3`` s.
+
+def body_reference_lags(
+    setup: ChainSetup, duration: float, start: str = "random", seed: int = 0
+) -> np.ndarray:
+    """Joint lags (rad) of the body at the end of a run with a message every step, no delay.
+
+    The reference for :func:`delay_trial` with the body: the same start and duration, so the
+    snake's slow drift of its lags is the same in both; circular mean over the last 2 s.
     """
-    x0 = setup.initial_state("locked", 0)
-    t, _phi, q = _run(setup, x0, LinkSettings(period=setup.dt), duration, True, 0)
-    return _tail_lags(setup, joint_phases(t, q), duration / 3)
+    x0 = setup.initial_state(start, seed)
+    t, _phi, q = _run(setup, x0, LinkSettings(period=setup.dt), duration, True, seed)
+    return _tail_lags(setup, joint_phases(t, q), 2.0)
 
 
 def _tail_lags(setup: ChainSetup, ph: PhaseData, window: float) -> np.ndarray:
@@ -287,8 +305,11 @@ def delay_trial(
         Random start (phases) and master seed.
     duration
         Simulated time (s), 50 s in the paper.
-    body, body_lags
-        As in :func:`convergence_trial`; ``body_lags`` is required with ``body=True``.
+    body
+        Put the snake body in the loop (phases from the measured joint angles).
+    body_lags
+        With ``body=True``: :func:`body_reference_lags` for the same ``duration``,
+        ``start`` and ``seed`` (rad, per pair).
     start
         ``"random"`` (the paper) or ``"locked"`` (shorter runs suffice).
 

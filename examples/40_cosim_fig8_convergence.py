@@ -2,8 +2,9 @@
 
 Five random starts per point, policies "zero" (coupling only at message instants) and
 "hold" (last message held), the 5-oscillator chain alone and with the YaMoR snake body in
-the loop (phases from the measured joint angles, desired lags = the body's lags with a
-message every step). Writes fig8_convergence.png, .json, .csv into the output folder.
+the loop (phases from the measured joint angles; converged once the oscillators are and the
+joint lags stay within 0.1 rad of the lags the body settles to). Writes
+fig8_convergence.png, .json, .csv into the output folder.
 
 Run: python examples/40_cosim_fig8_convergence.py [--short] [--out DIR]
 (full mode: a few minutes for the chain, several more for the Exudyn snake).
@@ -18,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim.paper import ChainSetup, body_reference_lags, convergence_trial
+from cosim.paper import ChainSetup, convergence_trial
 from cosim.result import atomic_write_text, dump_json
 
 POLICIES = ("zero", "hold")
@@ -27,50 +28,36 @@ POLICIES = ("zero", "hold")
 def plan(short: bool) -> dict:
     """What to run: comm steps, trials and the longest run (s) for chain and snake."""
     if short:
-        return {"chain": ([1, 10], 1, 60.0), "snake": ([1], 1, 40.0), "reference_s": 12.0}
-    return {
-        "chain": (list(range(1, 31)), 5, 150.0),
-        "snake": ([1, 10, 20, 30], 2, 150.0),
-        "reference_s": 20.0,
-    }
+        return {"chain": ([1, 10], 1, 60.0), "snake": ([1], 1, 40.0)}
+    return {"chain": (list(range(1, 31)), 5, 150.0), "snake": ([1, 10, 20, 30], 2, 150.0)}
 
 
-def run(out_dir: str | Path, short: bool = False, body_lags: np.ndarray | None = None) -> dict:
-    """Run the sweep, write CSV/JSON/PNG into ``out_dir``; return the JSON summary.
-
-    ``body_lags``: the snake's reference lags (rad) if already computed
-    (:func:`cosim.paper.body_reference_lags`).
-    """
+def run(out_dir: str | Path, short: bool = False) -> dict:
+    """Run the sweep, write CSV/JSON/PNG into ``out_dir``; return the JSON summary."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     setup = ChainSetup()
     p = plan(short)
-    if body_lags is None:
-        body_lags = body_reference_lags(setup, p["reference_s"])
     rows = []
     for system in ("chain", "snake"):
         steps, trials, max_duration = p[system]
-        lags = body_lags if system == "snake" else None
         for k in steps:
             for policy in POLICIES:
                 if system == "snake" and short and policy == "hold":
                     continue  # k = 1: hold and zero are the same run
                 for seed in range(trials):
-                    c = convergence_trial(
-                        setup, k, policy, seed, max_duration, system == "snake", lags
-                    )
+                    c = convergence_trial(setup, k, policy, seed, max_duration, system == "snake")
                     rows.append((system, k, policy, seed, c))
-    summary = _summarise(rows, np.asarray(body_lags), short, p)
+    summary = _summarise(rows, short, p)
     _write(out, rows, summary)
     return summary
 
 
-def _summarise(rows, lags, short, p) -> dict:
+def _summarise(rows, short, p) -> dict:
     res: dict = {
         "short": short,
         "tolerance_rad": 0.1,
         "settle_cycles": 2.0,
-        "body_reference_lags_rad": lags.tolist(),
         "max_duration_s": {s: p[s][2] for s in ("chain", "snake")},
         "trials": {s: p[s][1] for s in ("chain", "snake")},
     }

@@ -2,8 +2,8 @@
 
 Communication step 50 ms; policies hold (the paper's), zero and extrapolate; the
 5-oscillator chain alone (5 random starts) and with the YaMoR snake body in the loop
-(joint phases from peaks, desired lags = the body's lags with a message every step and no
-delay). Writes fig9_delay.png, .json, .csv into the output folder.
+(joint phases from peaks; the error is against the same body, start and duration with a
+message every step and no delay). Writes fig9_delay.png, .json, .csv into the output folder.
 
 Run: python examples/41_cosim_fig9_delay.py [--short] [--out DIR]
 """
@@ -27,48 +27,36 @@ COMM_PERIOD = 0.05
 def plan(short: bool) -> dict:
     """Delays (s), trials, duration (s) and start for chain and snake."""
     if short:
-        return {
-            "chain": ([0.0, 0.1, 0.3], 1, 20.0, "random"),
-            "snake": ([0.1], 1, 20.0, "locked"),
-            "reference_s": 12.0,
-        }
+        return {"chain": ([0.0, 0.1, 0.3], 1, 20.0, "random"), "snake": ([0.1], 1, 20.0, "locked")}
     return {
         "chain": ([round(0.025 * k, 3) for k in range(13)], 5, 50.0, "random"),
         "snake": ([0.0, 0.05, 0.1, 0.2, 0.3], 1, 50.0, "random"),
-        "reference_s": 20.0,
     }
 
 
-def run(out_dir: str | Path, short: bool = False, body_lags: np.ndarray | None = None) -> dict:
+def run(out_dir: str | Path, short: bool = False) -> dict:
     """Run the sweep, write CSV/JSON/PNG into ``out_dir``; return the JSON summary."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     setup = ChainSetup()
     p = plan(short)
-    if body_lags is None:
-        body_lags = body_reference_lags(setup, p["reference_s"])
-    rows = []
+    rows, references = [], {}
     for system, pols in (("chain", POLICIES), ("snake", ("hold",))):
         delays, trials, duration, start = p[system]
-        for d in delays:
-            for policy in pols:
-                for seed in range(trials):
+        for seed in range(trials):
+            ref = None
+            if system == "snake":  # the same body with ideal communication
+                ref = references[seed] = body_reference_lags(setup, duration, start, seed)
+            for d in delays:
+                for policy in pols:
                     mean, mx = delay_trial(
-                        setup,
-                        d,
-                        policy,
-                        COMM_PERIOD,
-                        seed,
-                        duration,
-                        system == "snake",
-                        body_lags,
-                        start,
+                        setup, d, policy, COMM_PERIOD, seed, duration, system == "snake", ref, start
                     )
                     rows.append((system, d, policy, seed, mean, mx))
     summary: dict = {
         "short": short,
         "comm_period_s": COMM_PERIOD,
-        "body_reference_lags_rad": np.asarray(body_lags).tolist(),
+        "snake_reference_lags_rad": {k: v.tolist() for k, v in references.items()},
         "runs": {
             s: {"delays_s": p[s][0], "trials": p[s][1], "duration_s": p[s][2], "start": p[s][3]}
             for s in ("chain", "snake")

@@ -3,20 +3,9 @@ import json
 import numpy as np
 import pytest
 
-from cosim.paper import ChainSetup, body_reference_lags
 
-
-@pytest.fixture(scope="module")
-def snake_lags():
-    """The snake's joint lags with a message every step (shared by both examples)."""
-    lags = body_reference_lags(ChainSetup(), 12.0)
-    # the servos under ground contact change the joints' lags from the oscillators' 2 pi / 5
-    assert np.all(np.abs(lags - 2 * np.pi / 5) < 0.6) and np.ptp(lags) > 0.05
-    return lags
-
-
-def test_fig8_short(tmp_path, load_example, snake_lags):
-    s = load_example("40_cosim_fig8_convergence.py").run(tmp_path, True, snake_lags)
+def test_fig8_short(tmp_path, load_example):
+    s = load_example("40_cosim_fig8_convergence.py").run(tmp_path, short=True)
     zero, hold = s["chain_zero"], s["chain_hold"]
     assert zero["comm_steps"] == [1, 10]
     # one message every 10 steps with "zero" couples 10x less often: several times the cycles
@@ -24,15 +13,15 @@ def test_fig8_short(tmp_path, load_example, snake_lags):
     assert hold["mean_cycles"][1] < 2 * hold["mean_cycles"][0]  # holding keeps it fast
     assert hold["mean_cycles"][0] == pytest.approx(zero["mean_cycles"][0])  # k = 1: identical
     snake = s["snake_zero"]["mean_cycles"][0]
-    assert snake is not None and zero["mean_cycles"][0] <= snake < 10  # body settles later
+    assert snake is not None and zero["mean_cycles"][0] <= snake < 10  # the body settles later
     for f in ("fig8_convergence.png", "fig8_convergence.csv", "fig8_convergence.json"):
         assert (tmp_path / f).stat().st_size > 100
     saved = json.loads((tmp_path / "fig8_convergence.json").read_text())
     assert saved["short"] is True and saved["chain_zero"] == zero
 
 
-def test_fig9_short(tmp_path, load_example, snake_lags):
-    s = load_example("41_cosim_fig9_delay.py").run(tmp_path, True, snake_lags)
+def test_fig9_short(tmp_path, load_example):
+    s = load_example("41_cosim_fig9_delay.py").run(tmp_path, short=True)
     hold = s["chain_hold"]["mean_error_rad"]
     assert s["chain_hold"]["delay_s"] == [0.0, 0.1, 0.3]
     assert hold[0] < hold[1] < hold[2]  # error grows with delay (0, 100, 300 ms)
@@ -40,5 +29,8 @@ def test_fig9_short(tmp_path, load_example, snake_lags):
     assert all(m >= a for m, a in zip(mx, hold, strict=True))
     snake = s["snake_hold"]["mean_error_rad"][0]
     assert hold[0] < snake < 3 * hold[1]  # the body shows the delay's lag error too
+    # the servos under contact give the joints lags of their own, not the oscillators' 2 pi / 5
+    lags = np.array(s["snake_reference_lags_rad"][0])
+    assert np.all(np.abs(lags - 2 * np.pi / 5) < 0.6) and np.ptp(lags) > 0.05
     for f in ("fig9_delay.png", "fig9_delay.csv", "fig9_delay.json"):
         assert (tmp_path / f).stat().st_size > 100
