@@ -15,8 +15,13 @@ from pathlib import Path
 
 from _common import cli, save_csv, save_figure, save_json
 
-from multibody import build_robot, load_morphology, monitored_crawl, validation_gaits
-from multibody._monitor import TRACE_COLUMNS
+from multibody import (
+    TRACE_COLUMNS,
+    build_robot,
+    load_morphology,
+    monitored_crawl,
+    validation_gaits,
+)
 
 ROBOTS = ("minibot", "ybot", "lizard")
 MAX_PENETRATION_M = 5e-4

@@ -3,7 +3,7 @@
 from multibody._gaits import GaitResult, SineGait, demo_gait, run_gait, validation_gaits
 from multibody._icf import IcfResult, icf_experiment
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
-from multibody._monitor import CrawlTrace, monitored_crawl
+from multibody._monitor import TRACE_COLUMNS, CrawlTrace, monitored_crawl
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
 from multibody._render import Recording, RenderSettings, render_clip, save_animation
@@ -36,6 +36,7 @@ __all__ = [
     "SimulationDiverged",
     "SineGait",
     "SolverSettings",
+    "TRACE_COLUMNS",
     "YAMOR_SERVO",
     "build_robot",
     "builtin_morphologies",

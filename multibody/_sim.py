@@ -13,6 +13,7 @@ from multibody._sensors import Sensors
 from multibody._settings import SimSettings
 from multibody.errors import SettingsError, SimulationDiverged
 
+_TICKS_PER_S = 1_000_000_000  # simulated time is an integer number of nanoseconds
 _OV = exu.OutputVariableType
 _CFG = exu.ConfigurationType
 
@@ -73,8 +74,8 @@ class RobotSim:
 
     @property
     def time(self) -> float:
-        """Simulated time since the last reset, s."""
-        return float(self._solver.it.currentTime)
+        """Simulated time since the last reset, s (whole nanoseconds: no float drift)."""
+        return self._ticks / _TICKS_PER_S
 
     @property
     def solver_steps(self) -> int:
@@ -209,18 +210,19 @@ class RobotSim:
         """
         if not dt > 0.0:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
-        it = self._solver.it
-        t_end = it.currentTime + dt
-        it.endTime = round(t_end * 1e9) / 1e9
+        ticks = int(round(dt * _TICKS_PER_S))
+        self._solver.it.endTime = (self._ticks + ticks) / _TICKS_PER_S
         ok = self._solver.SolveSteps(self._sys.mbs, self._sim)
         if not ok:
+            t_fail = float(self._solver.it.currentTime)
             raise SimulationDiverged(
-                f"robot {self.morphology.name!r}: Exudyn solver failed at t = {self.time:.4f} s "
+                f"robot {self.morphology.name!r}: Exudyn solver failed at t = {t_fail:.4f} s "
                 f"({self._solver.GetErrorString()}); try SolverSettings with a smaller "
                 "step_size or the 'default' contact preset",
-                self.time,
+                t_fail,
                 "solver",
             )
+        self._ticks += ticks
         self._check(where="advance")
 
     def _check(self, where: str) -> None:
