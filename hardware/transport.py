@@ -204,3 +204,59 @@ class FrameLink:
     def close(self) -> None:
         """Close the channel."""
         self.channel.close()
+
+
+def check_channel(
+    near: ByteChannel, far: ByteChannel | None = None, *, timeout_s: float = 2.0
+) -> None:
+    """Check that a channel (pair) carries bytes the way :class:`FrameLink` needs.
+
+    Shipped so every new transport is tested alike. Checks, in order: a read with nothing
+    pending returns ``b""`` and waits about its timeout; every byte value 0-255 passes unchanged
+    ``near -> far`` and ``far -> near`` (no echo, no CR/LF translation, no flow-control bytes
+    swallowed); a 4 KiB burst arrives complete and in order; ``read(size)`` never returns more
+    than ``size`` bytes.
+
+    Parameters
+    ----------
+    near, far : ByteChannel
+        The two ends; ``far=None`` for a loopback channel (``loop://``) that reads back its
+        own writes.
+    timeout_s : float
+        Longest wait for data to arrive (s).
+
+    Raises
+    ------
+    TransportError
+        Naming the channel and the property that failed.
+    """
+    far = near if far is None else far
+    pairs = [(near, far)] if far is near else [(near, far), (far, near)]
+
+    def fail(what: str) -> TransportError:
+        return TransportError(f"channel check {near.name!r} -> {far.name!r}: {what}")
+
+    started = time.monotonic()
+    if far.read(16, 0.05):
+        raise fail("an idle channel returned data")
+    if time.monotonic() - started < 0.04:
+        raise fail("an idle read returned before its timeout")
+    payload = bytes(range(256)) * 2
+    burst = bytes((i * 7 + 3) % 256 for i in range(4096))
+    for source, sink in pairs:
+        for name, data in (("all byte values", payload), ("a 4 KiB burst", burst)):
+            source.write(data)
+            got = bytearray()
+            deadline = time.monotonic() + timeout_s
+            while len(got) < len(data) and time.monotonic() < deadline:
+                chunk = sink.read(1000, max(0.0, deadline - time.monotonic()))
+                if len(chunk) > 1000:
+                    raise fail(f"read(1000) returned {len(chunk)} bytes")
+                got += chunk
+            if bytes(got) != data:
+                raise fail(
+                    f"{name} from {source.name!r}: sent {len(data)} bytes, received {len(got)}"
+                    + ("" if len(got) != len(data) else " with different content")
+                )
+            if sink.read(16, 0.05) or (source is not sink and source.read(16, 0.0)):
+                raise fail(f"extra bytes after {name} (echo?)")

@@ -5,7 +5,7 @@ import serial
 
 from hardware.errors import TransportError
 from hardware.protocol import DataField, Frame, MessageType
-from hardware.transport import FrameLink, PtyChannel, SerialChannel
+from hardware.transport import FrameLink, PtyChannel, SerialChannel, check_channel
 
 
 def test_frames_through_pyserial_loop_url():
@@ -61,3 +61,32 @@ def test_pty_writes_never_block_and_count_overrun():
         assert 0 < pty.dropped_bytes < 2_000_000
     finally:
         pty.close()
+
+
+def test_channel_checker_passes_the_real_channels():
+    check_channel(SerialChannel("loop://"))
+    pty = PtyChannel()
+    port = SerialChannel(pty.device)
+    try:
+        check_channel(pty, port)
+    finally:
+        port.close()
+        pty.close()
+
+
+class _Echoing(SerialChannel):
+    """A loop:// port that also echoes every write, as a cooked tty would."""
+
+    def write(self, data):
+        super().write(data + data)
+
+
+class _Translating(SerialChannel):
+    def write(self, data):
+        super().write(data.replace(b"\n", b"\r\n"))
+
+
+@pytest.mark.parametrize(("cls", "fragment"), [(_Echoing, "received"), (_Translating, "received")])
+def test_channel_checker_catches_faults(cls, fragment):
+    with pytest.raises(TransportError, match=fragment):
+        check_channel(cls("loop://"), timeout_s=0.3)
