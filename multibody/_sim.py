@@ -354,7 +354,7 @@ def build_robot(morph: Morphology, settings: SimSettings | None = None) -> Robot
     morph : Morphology
         The robot, e.g. from :func:`multibody.load_morphology`.
     settings : SimSettings, optional
-        Defaults: COF 0.8, the validated ``"default"`` contact, 5 ms generalized-alpha.
+        Defaults: COF 0.8, the validated ``"default"`` contact, generalized-alpha, 1 ms steps.
 
     Returns
     -------
