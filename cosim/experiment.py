@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .adapters import Mux, RobotPlant, distributed_cpg
+from .adapters import RobotPlant, distributed_cpg
 from .adapters.controller import ControllerComponent
 from .errors import ScenarioError
 from .gait import Gait, default_gait
@@ -150,11 +150,7 @@ def build_master(cfg: RunConfig):
         x0 = net.initial_state(phi=0.0, r=0.0, x=0.0)
         cpg = distributed_cpg(net, p, x0, link=cfg.link, step=t.control_step)
         cpg.add_to(m)
-        mux = Mux("mux", t.control_step, [1] * len(names), unit="rad")
-        m.add(mux)
-        for k, name in enumerate(names):
-            m.connect(f"{name}.theta", f"mux.in{k}")
-        m.connect("mux.out", "plant.q_ref")
+        cpg.drive(m, "plant.q_ref")
         m.record(*[f"{n}.pr" for n in names], *[f"{n}.theta" for n in names])
         psi = dict(zip(nodes, gait.phase, strict=True))
         info["pairs"] = [(nodes.index(i), nodes.index(j)) for i, j in edges]

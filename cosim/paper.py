@@ -45,7 +45,7 @@ from oscillators.analysis import (
 )
 from oscillators.errors import AnalysisError
 
-from .adapters import distributed_cpg
+from .adapters import RobotPlant, distributed_cpg
 from .errors import CosimError
 from .links import LinkSettings
 from .master import Master
@@ -139,13 +139,8 @@ class _Trial:
         d.add_to(m)
         m.record(*[f"{n}.pr" for n in d.names])
         if body:
-            from .adapters import Mux, RobotPlant
-
             m.add(RobotPlant("plant", setup.morphology, step=setup.dt))
-            m.add(Mux("mux", setup.dt, [1] * setup.n, unit="rad"))
-            for k, n in enumerate(d.names):
-                m.connect(f"{n}.theta", f"mux.in{k}")
-            m.connect("mux.out", "plant.q_ref")
+            d.drive(m, "plant.q_ref")
             m.record("plant.q")
         self.master = m
 

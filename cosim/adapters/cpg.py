@@ -185,6 +185,19 @@ class DistributedCpg:
         """Module names in node order."""
         return [m.name for m in self.modules]
 
+    def drive(self, master, dst: str, mux: str = "mux") -> None:
+        """Gather every module's ``theta`` (node order) in a :class:`Mux` feeding input ``dst``.
+
+        E.g. ``dst="plant.q_ref"`` when the plant's joints are in the network's node order.
+        The mux steps with the modules (feedthrough, so the plant sees the set-points at t).
+        """
+        from .python import Mux
+
+        master.add(Mux(mux, self.modules[0].step, [1] * len(self.modules), unit="rad"))
+        for k, name in enumerate(self.names):
+            master.connect(f"{name}.theta", f"{mux}.in{k}")
+        master.connect(f"{mux}.out", dst)
+
 
 def distributed_cpg(
     network: CpgNetwork,
