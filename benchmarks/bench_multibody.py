@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -63,12 +64,26 @@ def report_error(label: str, name: str, fast: list, ref: list) -> float:
     return max(errs)
 
 
+def machine_speed() -> float:
+    """CPU seconds of a fixed 10-million-iteration Python loop (a machine-load yardstick)."""
+    t0 = time.process_time()
+    total = 0
+    for i in range(10_000_000):
+        total += i
+    return time.process_time() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
     dur = 3.0 if args.quick else 10.0
     rep = 1 if args.quick else 3
+    print(
+        f"# machine: 10M-iteration Python loop took {machine_speed():.2f} s of CPU "
+        "(typically 0.5-1 s on an unloaded core; a larger value means a slow or contended core)",
+        flush=True,
+    )
     default = SimSettings()
     rtfs = {}
     for name in ("minibot", "ybot", "lizard"):
