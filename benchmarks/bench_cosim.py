@@ -65,7 +65,7 @@ def direct_loop(duration: float) -> tuple[tuple[float, float], np.ndarray]:
     calls = []
     for mod in mods:
         bc = mod._call
-        ins = [(index[nb], 5 + j, 5 + mod.k + j) for j, nb in enumerate(mod.neighbours)]
+        ins = [(index[nb], 5 + 2 * j, 6 + 2 * j) for j, nb in enumerate(mod.neighbours)]
         calls.append((bc, bc.inputs[0], bc.inputs[1], bc.outputs[0], bc.outputs[1], ins))
         bc.inputs[2][0] = h
     pr = np.array([[mod.x0[0], mod.x0[1]] for mod in mods])

@@ -37,14 +37,18 @@ _COMPILED: dict[tuple[int, str], ca.Function] = {}
 def module_step_function(k: int, method: str = "euler") -> ca.Function:
     """Compiled ``(s, p, dt) -> (s_next, theta_next)`` of one oscillator with ``k`` inputs.
 
-    ``p = [omega, R, X, a_r, a_x, phi_n (k), r_n (k), w (k), bias (k)]``.
+    ``p = [omega, R, X, a_r, a_x, (phi_1, r_1), ..., (phi_k, r_k), w (k), bias (k)]``: each
+    neighbour's ``(phi_j, r_j)`` pair is contiguous, so a module's input port can be a view
+    of its slot and links write straight into the compiled function's buffer.
     """
     key = (k, method)
     if key not in _COMPILED:
         osc = oscillator_function(k)
         s = ca.SX.sym("s", 5)
         p = ca.SX.sym("p", 5 + 4 * k)
-        parts = [p[0:3], p[3:5]] + [p[5 + m * k : 5 + (m + 1) * k] for m in range(4)]
+        pairs = p[5 : 5 + 2 * k]
+        parts = [p[0:3], p[3:5], pairs[0::2], pairs[1::2]]
+        parts += [p[5 + 2 * k : 5 + 3 * k], p[5 + 3 * k : 5 + 4 * k]]
         f = ca.Function(f"cpg_module_k{k}", [s, p], [osc(s, *parts)])
         step = discrete_step(f, method)
         dt = ca.SX.sym("dt")
@@ -110,7 +114,11 @@ class CpgModule(Component):
         self._p[5 + 2 * k : 5 + 3 * k] = [w for _n, w, _b in neighbours]
         self._p[5 + 3 * k : 5 + 4 * k] = [b for _n, _w, b in neighbours]
         self.set_parameters(omega, amplitude, offset, a_r, a_x)
-        self._ins = [(self.u[f"from_{n}"], 5 + m, 5 + k + m) for m, n in enumerate(self.neighbours)]
+        # ports are views of the call's buffers: no copies per step
+        for m, n in enumerate(self.neighbours):
+            self.u[f"from_{n}"] = self._p[5 + 2 * m : 7 + 2 * m]
+        self.y["pr"] = self._s_in[0:2]
+        self.y["theta"] = self._theta
         self._reset()
 
     def set_parameters(
@@ -134,23 +142,14 @@ class CpgModule(Component):
         return self._s_in.copy()
 
     def _reset(self) -> None:
-        self._s_in[:] = self.x0
-        self.y["pr"][:] = self.x0[:2]
-        self.y["theta"][0] = self.x0[3] + self.x0[1] * np.cos(self.x0[0])
+        self._s_in[:] = self.x0  # also sets the output pr
+        self._theta[0] = self.x0[3] + self.x0[1] * np.cos(self.x0[0])
 
     def _step(self, t: float, dt: float) -> None:
-        p = self._p
-        for arr, i_phi, i_r in self._ins:
-            p[i_phi] = arr[0]
-            p[i_r] = arr[1]
+        # inputs are already in the parameter buffer; theta lands in its output port
         self._dt[0] = dt
         self._call()
-        s = self._s_in
-        s[:] = self._s_out
-        pr = self.y["pr"]
-        pr[0] = s[0]
-        pr[1] = s[1]
-        self.y["theta"][0] = self._theta[0]
+        self._s_in[:] = self._s_out  # new state, and with it the output pr
 
     def _get(self) -> tuple[np.ndarray, np.ndarray]:
         return self._s_in.copy(), self._p.copy()

@@ -59,7 +59,8 @@ class FunctionComponent(Component):
 class Mux(Component):
     """Concatenate scalar or vector inputs ``in0, in1, ...`` into one output ``out``.
 
-    Feedthrough: the output at ``t`` is the inputs at ``t``.
+    Feedthrough: the output at ``t`` is the inputs at ``t``. The inputs are views of slices
+    of the output, so what the links write is the output (no copy per step).
 
     Parameters
     ----------
@@ -74,16 +75,13 @@ class Mux(Component):
     def __init__(self, name: str, step: float, sizes: Sequence[int], unit: str = "") -> None:
         ins = [Port(f"in{k}", int(s), unit) for k, s in enumerate(sizes)]
         super().__init__(name, step, ins, [Port("out", int(sum(sizes)), unit)], True)
-        self._slices = []
         k = 0
-        for s in sizes:
-            self._slices.append((self.u[f"in{len(self._slices)}"], slice(k, k + int(s))))
+        for i, s in enumerate(sizes):
+            self.u[f"in{i}"] = self.y["out"][k : k + int(s)]
             k += int(s)
 
     def _step(self, t: float, dt: float) -> None:
-        out = self.y["out"]
-        for arr, sl in self._slices:
-            out[sl] = arr
+        pass  # the inputs are slices of the output
 
 
 class ServoLagPlant(Component):
