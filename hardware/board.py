@@ -256,3 +256,11 @@ class SimulatedBoard:
                 else float(cal.reading_to_angle(counts, servo))
             )
         return out
+
+
+if __name__ == "__main__":
+    import sys
+
+    from hardware._board_cli import main
+
+    sys.exit(main())

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import select
+import socket
 import time
 import tty
 from typing import Protocol
@@ -156,6 +157,64 @@ class PtyChannel:
             self._closed = True
             os.close(self._master)
             os.close(self._slave)
+
+
+class SocketServerChannel:
+    """A TCP server end for pyserial's ``socket://host:port`` URL (one client at a time).
+
+    Listens on ``host:port`` (port 0 picks a free one, see :attr:`url`); the first read
+    accepts a waiting client. When the client disconnects, the next read waits for another;
+    writes without a client are dropped and counted in :attr:`dropped_bytes`.
+    """
+
+    def __init__(self, host: str = "127.0.0.1", port: int = 0) -> None:
+        try:
+            self._server = socket.create_server((host, port))
+        except OSError as exc:
+            raise TransportError(f"cannot listen on {host}:{port}: {exc}") from None
+        self.host, self.port = self._server.getsockname()[:2]
+        self.url = f"socket://{self.host}:{self.port}"
+        self.name = f"TCP server {self.host}:{self.port}"
+        self._conn: socket.socket | None = None
+        self.dropped_bytes = 0
+
+    def read(self, size: int, timeout_s: float) -> bytes:
+        """Up to ``size`` bytes, waiting at most ``timeout_s`` (s) for a client and a byte."""
+        source = self._conn or self._server
+        ready, _, _ = select.select([source], [], [], max(0.0, timeout_s))
+        if not ready:
+            return b""
+        if self._conn is None:
+            self._conn, _ = self._server.accept()
+            self._conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            return b""
+        try:
+            data = self._conn.recv(size)
+        except OSError:
+            data = b""
+        if not data:  # the client went away
+            self._conn.close()
+            self._conn = None
+        return data
+
+    def write(self, data: bytes) -> None:
+        """Send ``data`` to the client (dropped, counted, when there is none)."""
+        if self._conn is None:
+            self.dropped_bytes += len(data)
+            return
+        try:
+            self._conn.sendall(data)
+        except OSError:
+            self.dropped_bytes += len(data)
+            self._conn.close()
+            self._conn = None
+
+    def close(self) -> None:
+        """Close the client connection and the listening socket."""
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+        self._server.close()
 
 
 class FrameLink:

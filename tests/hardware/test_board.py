@@ -1,10 +1,13 @@
 """The simulated board end to end: a pseudo-terminal, pyserial on the PC side, real frames."""
 
+import subprocess
+import sys
 import time
 
 import numpy as np
 import pytest
 
+from hardware import _board_cli as board_cli
 from hardware.board import BoardConfig, SimulatedBoard
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, LinkError
@@ -16,6 +19,7 @@ from hardware.protocol import (
     elapsed_us,
     encode_frame,
 )
+from hardware.transport import SocketServerChannel
 from identification import CalibrationConfig, ServoModel, fit_calibration, synthesize_sweeps
 
 
@@ -168,3 +172,40 @@ def test_bad_configuration(calibration):
         SimulatedBoard.on_pty(BoardConfig(addresses=(0, 7)), calibration=per_servo)
     with BoardClient("loop://") as client, pytest.raises(LinkError, match="at least one"):
         client.actuate({})
+
+
+def test_board_behind_a_socket_url():
+    channel = SocketServerChannel()
+    with SimulatedBoard(channel, BoardConfig(addresses=(1,))) as board:
+        with BoardClient(channel.url) as client:
+            assert client.read_positions().positions == {1: 90.0}
+    assert board.frames_received == 1
+
+
+def test_board_command_line_serves_another_process():
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hardware.board", "--addresses", "3,4", "--duration", "60"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        line = proc.stdout.readline()
+        assert line.startswith("board on "), line + proc.stderr.read()
+        with BoardClient(line.split()[-1], timeout_s=2.0) as client:
+            assert client.read_positions((4, 3)).positions == {4: 90.0, 3: 90.0}
+        proc.terminate()
+        out, err = proc.communicate(timeout=20)
+        assert proc.returncode == 0, err
+        assert "stopped after 1 frames, 0 errors" in out
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+def test_board_command_line_rejects_bad_arguments(capsys):
+    assert board_cli.main(["--addresses", "1,x"]) == 2
+    assert "--addresses" in capsys.readouterr().err
+    assert board_cli.main(["--report", "counts"]) == 2
+    assert "needs a calibration" in capsys.readouterr().err

@@ -5,7 +5,13 @@ import serial
 
 from hardware.errors import TransportError
 from hardware.protocol import DataField, Frame, MessageType
-from hardware.transport import FrameLink, PtyChannel, SerialChannel, check_channel
+from hardware.transport import (
+    FrameLink,
+    PtyChannel,
+    SerialChannel,
+    SocketServerChannel,
+    check_channel,
+)
 
 
 def test_frames_through_pyserial_loop_url():
@@ -90,3 +96,16 @@ class _Translating(SerialChannel):
 def test_channel_checker_catches_faults(cls, fragment):
     with pytest.raises(TransportError, match=fragment):
         check_channel(cls("loop://"), timeout_s=0.3)
+
+
+def test_socket_server_channel_with_pyserial_socket_url():
+    server = SocketServerChannel()
+    client = SerialChannel(server.url)
+    try:
+        server.write(b"lost")  # no client accepted yet: dropped, counted
+        assert server.dropped_bytes == 4
+        assert server.read(10, 0.5) == b""  # accepts the waiting client
+        check_channel(server, client)
+    finally:
+        client.close()
+        server.close()
