@@ -246,3 +246,32 @@ def test_other_controllers_drive_the_robot(tmp_path, controller, capsys):
     data = np.load(out / "timeseries.npz")
     assert data["controller.u"].shape == (101, 4)
     assert np.ptp(data["plant.q"][:, 2]) > 0.01  # the joints move
+
+
+def test_params_file_sets_the_gait(tmp_path, capsys):
+    gait = tmp_path / "gait.toml"
+    gait.write_text("[gait]\nfrequency = 0.8\namplitude = [0.2, 0.3, 0.4, 0.5]\nphase = 1.0\n")
+    out = tmp_path / "out"
+    argv = ["ybot", "--params", str(gait), "--duration", "0.3s", "--out", str(out), "--quiet"]
+    assert main([*argv, "--no-plot"]) == 0
+    used = json.loads((out / "summary.json").read_text())["info"]["gait"]
+    assert used["frequency"] == 0.8 and used["amplitude"] == [0.2, 0.3, 0.4, 0.5]
+    assert used["phase"] == [1.0] * 4 and used["offset"] == [0.0] * 4
+    as_json = tmp_path / "gait.json"
+    as_json.write_text(json.dumps({"frequency": 0.8, "amplitude": [0.2, 0.3, 0.4, 0.5]}))
+    cfg = config_from_args(build_parser().parse_args(["ybot", "--params", str(as_json)]))
+    assert cfg.gait.amplitude == (0.2, 0.3, 0.4, 0.5)
+    for text, needle in [("frequency = ", "not valid TOML"), ("amplitude = [0.1]\n", "frequency")]:
+        gait.write_text(text)
+        with pytest.raises(SystemExit) as info:
+            main(["ybot", "--params", str(gait), "--quiet"])
+        assert info.value.code == 2
+        err = capsys.readouterr().err
+        assert needle in err and "gait.toml" in err
+    with pytest.raises(SystemExit):
+        main(["ybot", "--params", str(tmp_path / "missing.toml"), "--quiet"])
+    assert "cannot read" in capsys.readouterr().err
+    gait.write_text("frequency = 1.0\namplitude = [0.1, 0.2]\n")  # the Y-bot has 4 modules
+    with pytest.raises(SystemExit):
+        main(["ybot", "--params", str(gait), "--quiet", "--duration", "0.1s", "--no-plot"])
+    assert "gait has 2 modules but the robot has 4" in capsys.readouterr().err
