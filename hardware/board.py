@@ -96,13 +96,13 @@ class SimulatedBoard:
         self.link = FrameLink(
             channel, checksum=self.config.checksum, require_checksum=self.config.require_checksum
         )
-        self.errors: deque[str] = deque(maxlen=200)  # the most recent problems
+        self._errors: deque[str] = deque(maxlen=200)  # the most recent problems
         self.error_count = 0
         self.frames_received = 0
         self.streaming = False
         self._ids = IdCounter(BOARD_FIRST_ID)
         self._rng = np.random.default_rng(self.config.seed)
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()  # re-entered: _handle -> _known -> _error
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._failure: BaseException | None = None
@@ -156,6 +156,12 @@ class SimulatedBoard:
         self.stop()
 
     # -- state seen from outside -----------------------------------------------------------
+    @property
+    def errors(self) -> list[str]:
+        """The most recent problems (up to 200), oldest first; see also :attr:`error_count`."""
+        with self._lock:
+            return list(self._errors)
+
     def angles(self) -> dict[int, float]:
         """True servo angles now (deg), for tests and monitoring."""
         with self._lock:
@@ -229,8 +235,9 @@ class SimulatedBoard:
         return False
 
     def _error(self, message: str) -> None:
-        self.error_count += 1
-        self.errors.append(message)
+        with self._lock:
+            self.error_count += 1
+            self._errors.append(message)
 
     def _send_positions(self, addresses: Sequence[int]) -> None:
         self._advance()
