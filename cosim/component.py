@@ -7,7 +7,9 @@ Contract (every adapter follows it; :func:`check_component` tests it):
   :attr:`~Component.output_ports` (names, units, shapes).
 * Values live in pre-allocated flat float arrays: :attr:`~Component.u` (inputs, written by
   the master before a step) and :attr:`~Component.y` (outputs, written by the component).
-  Implementations write outputs *in place* (``self.y["theta"][:] = ...``).
+  Implementations write outputs *in place* (``self.y["theta"][:] = ...``); a constructor
+  may replace an entry by a view of the component's own buffer (never after construction,
+  since the master binds the arrays when it initialises).
 * :meth:`~Component.do_step` is public and final: it owns time, step counters and wall-time
   statistics, then calls the private hook :meth:`~Component._step` ``(t, dt)``, which advances
   the component from ``t`` to ``t + dt`` and leaves the outputs valid at ``t + dt``. A
