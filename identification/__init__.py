@@ -6,7 +6,14 @@ See ``docs/identification.md``.
 """
 
 from identification._calibration import Calibration
-from identification._consistency import ConsistencyTest, chi2_band, nees, nees_test, nis_test
+from identification._consistency import (
+    ConsistencyTest,
+    chi2_band,
+    chi2_quantile,
+    nees,
+    nees_test,
+    nis_test,
+)
 from identification._cpg_dynamics import (
     CpgDynamicsReport,
     analyse_cpg_amplitude,
@@ -111,6 +118,7 @@ __all__ = [
     "breusch_pagan_test",
     "calibration_residuals",
     "chi2_band",
+    "chi2_quantile",
     "constant_acceleration_model",
     "constant_velocity_model",
     "cpg_amplitude_step",

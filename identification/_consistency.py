@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import stats
+from scipy import special
 
 from identification.errors import ModelError
 
@@ -47,12 +47,21 @@ class ConsistencyTest:
     consistent: bool
 
 
+def chi2_quantile(q: ArrayLike, dof: float) -> NDArray[np.float64] | float:
+    """Quantile (inverse CDF) of the chi-square distribution with ``dof`` degrees of freedom.
+
+    ``2 P^-1(dof / 2, q)`` with the inverse regularised lower incomplete gamma function
+    (``scipy.special.gammaincinv``; tested against ``scipy.stats.chi2.ppf``).
+    """
+    return 2.0 * special.gammaincinv(0.5 * dof, q)
+
+
 def chi2_band(n: int, dof: int, alpha: float = 0.05) -> tuple[float, float]:
     """Two-sided ``1 - alpha`` band of the average of ``n`` chi-square(``dof``) samples."""
     if n < 1 or dof < 1 or not 0 < alpha < 1:
         raise ModelError(f"need n >= 1, dof >= 1, 0 < alpha < 1, got {n}, {dof}, {alpha}")
-    lo = stats.chi2.ppf(alpha / 2.0, n * dof) / n
-    hi = stats.chi2.ppf(1.0 - alpha / 2.0, n * dof) / n
+    lo = chi2_quantile(alpha / 2.0, n * dof) / n
+    hi = chi2_quantile(1.0 - alpha / 2.0, n * dof) / n
     return float(lo), float(hi)
 
 
@@ -62,7 +71,7 @@ def _test(name: str, values: NDArray, dof: int, alpha: float, burn_in: int) -> C
     if v.size == 0:
         raise ModelError(f"no finite {name} values after burn-in {burn_in}")
     lo, hi = chi2_band(v.size, dof, alpha)
-    single_lo, single_hi = stats.chi2.ppf([alpha / 2.0, 1.0 - alpha / 2.0], dof)
+    single_lo, single_hi = chi2_quantile(np.array([alpha / 2.0, 1.0 - alpha / 2.0]), dof)
     inside = float(np.mean((v >= single_lo) & (v <= single_hi)))
     mean = float(v.mean())
     return ConsistencyTest(name, mean, lo, hi, dof, int(v.size), inside, alpha, lo <= mean <= hi)

@@ -9,13 +9,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from filterpy.kalman import KalmanFilter
 from numpy.typing import ArrayLike, NDArray
 
 from identification._process_models import ProcessModel
 from identification.errors import ModelError
+
+if TYPE_CHECKING:
+    from filterpy.kalman import KalmanFilter
 
 MeasurementVariance = float | Callable[[NDArray[np.float64]], NDArray[np.float64] | float]
 
@@ -92,6 +95,8 @@ def make_filter(model: ProcessModel, x0: ArrayLike, p0: ArrayLike) -> KalmanFilt
     filterpy.kalman.KalmanFilter
         Ready to ``predict``/``update`` in deviation coordinates.
     """
+    from filterpy.kalman import KalmanFilter  # imported on use: filterpy loads scipy.stats
+
     kf = KalmanFilter(dim_x=model.dim_x, dim_z=1)
     kf.F = model.F.copy()
     kf.Q = model.Q.copy()
@@ -217,6 +222,8 @@ def rts_smooth(result: FilterResult) -> SmootherResult:
         Smoothed means and covariances.
     """
     model = result.model
+    from filterpy.kalman import KalmanFilter
+
     kf = KalmanFilter(dim_x=model.dim_x, dim_z=1)
     kf.F, kf.Q, kf.H = model.F, model.Q, model.H
     xs, ps, _, _ = kf.rts_smoother(result.x_post - model.equilibrium, result.P_post.copy())

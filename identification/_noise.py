@@ -12,7 +12,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize, stats
+from scipy import optimize, special
 
 from identification.errors import FitError, ModelError
 
@@ -210,7 +210,7 @@ def breusch_pagan_test(
     ss_tot = float(np.sum((e2 - e2.mean()) ** 2))
     r2 = 0.0 if ss_tot == 0 else 1.0 - float(np.sum((e2 - fitted) ** 2)) / ss_tot
     lm = x.size * r2
-    p = float(stats.chi2.sf(lm, degree))
+    p = float(special.chdtrc(degree, lm))  # chi-square survival function
     return HeteroscedasticityTest(lm, p, degree, alpha, p < alpha)
 
 

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import signal
 
 from identification._kalman import default_initial_state
 from identification._process_models import ProcessModel
@@ -245,6 +244,8 @@ def dominant_frequency(time_s: ArrayLike, z: ArrayLike) -> float:
     x = np.asarray(z, dtype=float)
     if t.size < 8:
         raise FitError("need at least 8 samples to estimate a frequency")
+    from scipy import signal  # imported on use: scipy.signal is slow to import
+
     dt = float(np.median(np.diff(t)))
     nfft = int(2 ** np.ceil(np.log2(8 * t.size)))
     f, pxx = signal.periodogram(x - np.mean(x), fs=1.0 / dt, nfft=nfft, window="hann")

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
-from scipy import stats
 
 from identification._atomic import save_figure_atomic
 from identification._calibration import Calibration
+from identification._consistency import chi2_quantile
 from identification._fit_calibration import calibration_residuals
 from identification._noise import residual_sd_by_position
 from identification._sweeps import SweepData
@@ -91,7 +91,7 @@ def plot_filter(
     nis = result.nis
     ax_nis.axhline(nis.mean, color="C0", label=f"mean NIS {nis.mean:.3f}")
     ax_nis.axhspan(nis.lower, nis.upper, color="C2", alpha=0.3, label="95 % band of the mean")
-    single = stats.chi2.ppf([nis.alpha / 2, 1 - nis.alpha / 2], nis.dof)
+    single = chi2_quantile(np.array([nis.alpha / 2, 1 - nis.alpha / 2]), nis.dof)
     for value in single:
         ax_nis.axhline(value, color="0.3", ls=":", lw=1)
     ax_nis.plot([], [], color="0.3", ls=":", label="95 % band of one sample")

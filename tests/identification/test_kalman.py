@@ -4,6 +4,7 @@ import pytest
 from identification import (
     ModelError,
     chi2_band,
+    chi2_quantile,
     constant_acceleration_model,
     constant_velocity_model,
     dominant_frequency,
@@ -100,6 +101,14 @@ def test_chi2_band_values():
     assert lo == pytest.approx(0.9144, abs=2e-3) and hi == pytest.approx(1.0892, abs=2e-3)
     with pytest.raises(ModelError):
         chi2_band(0, 1)
+
+
+def test_chi2_quantile_against_scipy_stats():
+    from scipy import stats
+
+    q = np.array([1e-6, 0.025, 0.5, 0.975, 1 - 1e-6])
+    for dof in (1, 2, 3, 17, 2000):
+        np.testing.assert_allclose(chi2_quantile(q, dof), stats.chi2.ppf(q, dof), rtol=1e-10)
 
 
 def test_joseph_form_update():

@@ -45,6 +45,8 @@ def test_breusch_pagan_against_independent_regression(rng):
     ref = stats.linregress(x, e**2)
     assert test.statistic == pytest.approx(x.size * ref.rvalue**2, rel=1e-9)
     assert test.p_value < 1e-6 and test.heteroscedastic
+    weak = breusch_pagan_test(x, rng.normal(0, 1, x.size) * (1.0 + x / 5000.0))
+    assert weak.p_value == pytest.approx(stats.chi2.sf(weak.statistic, weak.dof), rel=1e-10)
 
 
 def test_breusch_pagan_size_under_the_null():
