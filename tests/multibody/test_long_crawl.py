@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 import pytest
@@ -31,10 +30,7 @@ def test_long_crawl_example_short(tmp_path, load_example):
     assert json.loads((tmp_path / "long_crawl_summary.json").read_text())["all_ok"]
 
 
-@pytest.mark.slow
-@pytest.mark.skipif(
-    not os.environ.get("LOCO_COSIM_SLOW"), reason="~5 min on 2 cores; set LOCO_COSIM_SLOW=1"
-)
+@pytest.mark.slow  # ~5 min on 2 cores: python -m pytest -m slow
 def test_100_s_crawls_are_stable(tmp_path, load_example):
     """Deliver 4: Minibot, Y-bot and Lizard crawl 100 s at the default step without tuning."""
     s = load_example(EXAMPLE).run(tmp_path)
