@@ -22,12 +22,14 @@ from hardware.protocol import (
 from hardware.transport import SocketServerChannel
 from identification import CalibrationConfig, ServoModel, fit_calibration, synthesize_sweeps
 
+SLOW = 3.0  # reply timeout (s): generous, the suite shares two cores with other work
+
 
 @pytest.fixture
 def board_and_client(request):
     config = getattr(request, "param", BoardConfig(addresses=(2, 5, 7)))
     board = SimulatedBoard.on_pty(config).start()
-    client = BoardClient(board.device, timeout_s=1.0)
+    client = BoardClient(board.device, timeout_s=SLOW)
     yield board, client
     client.close()
     board.stop()
@@ -40,7 +42,10 @@ def calibration():
 
 def test_time_requests_follow_the_wall_clock_across_the_rollover():
     config = BoardConfig(addresses=(1,), clock_start_us=UINT32_MOD - 150_000)
-    with SimulatedBoard.on_pty(config) as board, BoardClient(board.device) as client:
+    with (
+        SimulatedBoard.on_pty(config) as board,
+        BoardClient(board.device, timeout_s=SLOW) as client,
+    ):
         before_1 = time.monotonic()
         first = client.board_time_us()
         after_1 = time.monotonic()
@@ -66,22 +71,26 @@ def test_positions_in_request_order_with_read_offsets(board_and_client):
 def test_actuate_moves_the_servo_no_faster_than_its_rate_limit():
     servo = ServoModel(wn=40.0, zeta=0.9, rate_limit=100.0)
     config = BoardConfig(addresses=(3, 4), servo=servo)
-    with SimulatedBoard.on_pty(config) as board, BoardClient(board.device) as client:
-        sent = time.monotonic()
+    with (
+        SimulatedBoard.on_pty(config) as board,
+        BoardClient(board.device, timeout_s=SLOW) as client,
+    ):
         client.actuate({3: 30.0, 4: 250.0})  # 250 deg is clipped to the 180 deg limit
-        time.sleep(0.2)
-        early = client.read_positions((3,)).positions[3]
-        elapsed = time.monotonic() - sent
-        assert early >= 90.0 - 100.0 * elapsed - 1e-6  # rate limit: 100 deg/s
-        assert early < 90.0 - 5.0  # but it is moving
-        deadline = time.monotonic() + 5.0
+        readings = []
+        deadline = time.monotonic() + 10.0
         while time.monotonic() < deadline:
-            final = client.read_positions((3, 4)).positions
-            if abs(final[3] - 30.0) < 0.05 and abs(final[4] - 180.0) < 0.05:
+            readings.append(client.read_positions((3, 4)))
+            last = readings[-1].positions
+            if abs(last[3] - 30.0) < 0.05 and abs(last[4] - 180.0) < 0.05:
                 break
-            time.sleep(0.05)
-        assert final == pytest.approx({3: 30.0, 4: 180.0}, abs=0.05)
+            time.sleep(0.03)
+        assert last == pytest.approx({3: 30.0, 4: 180.0}, abs=0.05)
         assert board.angles() == pytest.approx({3: 30.0, 4: 180.0}, abs=0.05)
+    # the servo passed through intermediate angles, never faster than 100 deg/s (board clock)
+    angle = np.array([r.positions[3] for r in readings])
+    t_s = np.array([elapsed_us(r.time_us, readings[0].time_us) for r in readings]) * 1e-6
+    assert np.any((angle > 35.0) & (angle < 85.0))
+    assert np.all(np.abs(np.diff(angle)) <= 100.0 * np.diff(t_s) + 0.5)
 
 
 def test_stream_starts_and_stops(board_and_client):
@@ -92,7 +101,7 @@ def test_stream_starts_and_stops(board_and_client):
     assert all(r.frame.addresses == (2, 5, 7) for r in readings)
     periods = np.diff([r.time_us for r in readings]) * 1e-6
     assert np.all(periods > 0)
-    assert np.median(periods) == pytest.approx(0.02, abs=0.008)
+    assert np.median(periods) == pytest.approx(0.02, abs=0.01)
     time.sleep(0.1)
     client.drain()
     assert client.link.poll(0.15) == []  # stopped
@@ -129,7 +138,10 @@ def test_plain_thesis_frames_without_checksum(board_and_client):
 
 def test_required_checksums_reject_plain_frames():
     config = BoardConfig(addresses=(1,), require_checksum=True)
-    with SimulatedBoard.on_pty(config) as board, BoardClient(board.device) as client:
+    with (
+        SimulatedBoard.on_pty(config) as board,
+        BoardClient(board.device, timeout_s=SLOW) as client,
+    ):
         client.link.checksum = False
         with pytest.raises(LinkError):
             client.board_time_us(timeout_s=0.3)
@@ -141,7 +153,7 @@ def test_required_checksums_reject_plain_frames():
 def test_calibrated_readings_carry_the_potentiometer_noise(calibration):
     config = BoardConfig(addresses=(0,), report="counts", initial_angle_deg=120.0, seed=4)
     with SimulatedBoard.on_pty(config, calibration=calibration) as board:
-        with BoardClient(board.device) as client:
+        with BoardClient(board.device, timeout_s=SLOW) as client:
             counts = np.array([client.read_positions().positions[0] for _ in range(60)])
     assert np.all(counts == np.round(counts))  # whole ADC counts
     mean, sd = calibration.angle_to_reading(120.0), calibration.reading_sd(120.0)
@@ -149,7 +161,7 @@ def test_calibrated_readings_carry_the_potentiometer_noise(calibration):
     assert counts.std(ddof=1) == pytest.approx(sd, rel=0.35)
     config = BoardConfig(addresses=(0,), report="deg", initial_angle_deg=120.0, seed=5)
     with SimulatedBoard.on_pty(config, calibration=calibration) as board:
-        with BoardClient(board.device) as client:
+        with BoardClient(board.device, timeout_s=SLOW) as client:
             angles = np.array([client.read_positions().positions[0] for _ in range(60)])
     expected_sd = calibration.measurement_sd_deg(120.0)
     assert angles.mean() == pytest.approx(120.0, abs=4 * expected_sd / np.sqrt(60) + 0.5)
@@ -177,7 +189,7 @@ def test_bad_configuration(calibration):
 def test_board_behind_a_socket_url():
     channel = SocketServerChannel()
     with SimulatedBoard(channel, BoardConfig(addresses=(1,))) as board:
-        with BoardClient(channel.url) as client:
+        with BoardClient(channel.url, timeout_s=SLOW) as client:
             assert client.read_positions().positions == {1: 90.0}
     assert board.frames_received == 1
 

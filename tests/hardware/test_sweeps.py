@@ -20,6 +20,7 @@ from identification import (
 )
 from identification import calibrate as calibrate_cli
 
+SLOW = 3.0  # reply timeout (s), generous for a loaded machine
 FAST = ServoModel(wn=300.0, zeta=1.0, rate_limit=5000.0)  # settles in ~20 ms
 
 
@@ -33,7 +34,7 @@ def test_cli_records_sweeps_that_recover_the_board_calibration(tmp_path, truth, 
     csv_path = tmp_path / "sweeps.csv"
     with SimulatedBoard.on_pty(config, calibration=truth) as board:
         args = [board.device, "--addresses", "4,6", "-o", str(csv_path), "--step", "10"]
-        assert sweeps.main([*args, "--sweeps", "2", "--settle", "0.03"]) == 0
+        assert sweeps.main([*args, "--sweeps", "2", "--settle", "0.03", "--timeout", "3"]) == 0
     assert "wrote" in capsys.readouterr().out
     data = read_sweeps_csv(csv_path)  # the CSV reader's segment checks pass
     assert data.servos == ["4", "6"] and len(data) == 2 * 2 * 2 * 19
@@ -57,7 +58,7 @@ def test_record_sweeps_in_memory_and_plan_validation(truth):
     config = BoardConfig(addresses=(1,), servo=FAST, report="counts", seed=2)
     plan = SweepPlan((30.0, 60.0, 90.0), sweeps=1, settle_s=0.03)
     with SimulatedBoard.on_pty(config, calibration=truth) as board:
-        with BoardClient(board.device) as client:
+        with BoardClient(board.device, timeout_s=SLOW) as client:
             data = record_sweeps(client, (1,), plan)
     assert list(data.angle_deg) == [30.0, 60.0, 90.0, 90.0, 60.0, 30.0]
     expected = truth.angle_to_reading(data.angle_deg)
