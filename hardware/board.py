@@ -167,9 +167,9 @@ class SimulatedBoard:
         with self._lock:
             return {a: self.plant.angle(a) for a in self.config.addresses}
 
-    def clock_us(self) -> int:
-        """Board clock (us, wrapping at 2**32)."""
-        elapsed = int((time.monotonic() - self._t0) * 1e6)
+    def clock_us(self, at: float | None = None) -> int:
+        """Board clock (us, wrapping at 2**32) now, or at the ``time.monotonic()`` value ``at``."""
+        elapsed = int(((time.monotonic() if at is None else at) - self._t0) * 1e6)
         return (self.config.clock_start_us + elapsed) % UINT32_MOD
 
     # -- the board's loop ------------------------------------------------------------------
@@ -197,11 +197,13 @@ class SimulatedBoard:
             if not self._stop.is_set():
                 self._failure = exc
 
-    def _advance(self) -> None:
+    def _advance(self) -> float:
+        """Move the servos on to now; returns now (``time.monotonic()``)."""
         now = time.monotonic()
         with self._lock:
             self.plant.advance(now - self._last)
         self._last = now
+        return now
 
     def _handle(self, frame: Frame) -> None:
         kind = frame.type
@@ -240,11 +242,12 @@ class SimulatedBoard:
             self._errors.append(message)
 
     def _send_positions(self, addresses: Sequence[int]) -> None:
-        self._advance()
+        now = self._advance()  # the angles read below are those at `now`: stamp them with it
         values = self._measure(addresses)
         n, dt = len(addresses), self.config.read_time_us
         data = tuple(DataField(v, -(n - i) * dt) for i, v in enumerate(values))
-        self.link.send(Frame(self._ids(), MessageType.POSITION, self.clock_us(), addresses, data))
+        stamp = self.clock_us(now)
+        self.link.send(Frame(self._ids(), MessageType.POSITION, stamp, addresses, data))
 
     def _measure(self, addresses: Sequence[int]) -> list[float]:
         with self._lock:

@@ -90,7 +90,7 @@ def test_actuate_moves_the_servo_no_faster_than_its_rate_limit():
     angle = np.array([r.positions[3] for r in readings])
     t_s = np.array([elapsed_us(r.time_us, readings[0].time_us) for r in readings]) * 1e-6
     assert np.any((angle > 35.0) & (angle < 85.0))
-    assert np.all(np.abs(np.diff(angle)) <= 100.0 * np.diff(t_s) + 0.5)
+    assert np.all(np.abs(np.diff(angle)) <= 100.0 * np.diff(t_s) + 1e-3)  # stamps = plant times
 
 
 def test_stream_starts_and_stops(board_and_client):
