@@ -41,9 +41,8 @@ def test_dependency_direction(package):
 def test_public_api_is_declared(package):
     mod = __import__(package)
     assert mod.__doc__, f"{package} needs a docstring saying what it holds"
-    if package != "hardware":
-        names = getattr(mod, "__all__", None)
-        assert names, f"{package}.__all__ must list the public API"
-        assert len(set(names)) == len(names), f"{package}.__all__ lists a name twice"
-        for name in names:
-            assert hasattr(mod, name), f"{package}.__all__ names missing {name!r}"
+    names = getattr(mod, "__all__", None)
+    assert names, f"{package}.__all__ must list the public API"
+    assert len(set(names)) == len(names), f"{package}.__all__ lists a name twice"
+    for name in names:
+        assert hasattr(mod, name), f"{package}.__all__ names missing {name!r}"
