@@ -214,7 +214,8 @@ def convergence_trial(
     Returns
     -------
     float
-        Cycles (periods of ``setup``) from t = 0 until the lags stay within ``tol``.
+        Cycles (periods of ``setup``) from t = 0 until the lags stay within ``tol`` (with the
+        body: until both the oscillators' and the joints' lags do).
     """
     link = LinkSettings(period=comm_steps * setup.dt, policy=policy)
     desired = [setup.lag] * (setup.n - 1)
@@ -239,8 +240,8 @@ def convergence_trial(
                 continue
             final = _tail_lags(setup, ph, chunk)
             found = _settled(ph, setup, final, tol, chunk)
-            if found is not None:
-                return found
+            if found is not None:  # both have converged: the later of the two
+                return max(osc, found)
     finally:
         trial.close()
     return float("inf")
