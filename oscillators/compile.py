@@ -47,6 +47,10 @@ class CompileOptions:
         Compiler executable; ``None`` looks at ``$CC`` then ``gcc``, ``cc``, ``clang``.
     flags
         Optimisation and code-generation flags passed to the compiler.
+        ``-fno-semantic-interposition`` lets gcc inline CasADi's helper functions
+        (``casadi_fmax``, ``casadi_copy``, ...) inside the shared library instead of calling
+        them through the PLT (measured ~1.2x on the 5-oscillator chain, 1.3-1.8x on controller
+        population blocks).
     fallback
         ``"error"`` (default) raises :class:`CompilerNotFoundError` when no compiler exists;
         ``"vm"`` returns the function to run in CasADi's virtual machine instead. The
@@ -56,7 +60,12 @@ class CompileOptions:
     """
 
     compiler: str | None = None
-    flags: tuple[str, ...] = ("-O3", "-march=native", "-fno-math-errno")
+    flags: tuple[str, ...] = (
+        "-O3",
+        "-march=native",
+        "-fno-math-errno",
+        "-fno-semantic-interposition",
+    )
     fallback: str = "error"
     cache: Path | None = None
     extra_link: tuple[str, ...] = field(default=("-lm",))

@@ -40,11 +40,9 @@ from .spec import ParameterLayout, ParameterSpec
 
 __all__ = ["Controller", "DEFAULT_OPTIONS"]
 
-#: Compiler settings of every controller unless given: the toolkit defaults plus
-#: ``-fno-semantic-interposition``, which lets gcc inline CasADi's helper functions
-#: (``casadi_fmax``, ``casadi_copy``, ...) inside the shared library instead of calling them
-#: through the PLT (measured 1.5x on the population block of the sinusoidal controller).
-DEFAULT_OPTIONS = CompileOptions(flags=(*CompileOptions().flags, "-fno-semantic-interposition"))
+#: Compiler settings of every controller unless given (the toolkit defaults of
+#: :class:`~oscillators.CompileOptions`).
+DEFAULT_OPTIONS = CompileOptions()
 
 
 def _module_names(modules: int | Sequence[str]) -> tuple[str, ...]:
