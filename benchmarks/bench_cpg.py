@@ -64,22 +64,26 @@ def _edges(net: CpgNetwork):
 
 
 def numpy_loop(net: CpgNetwork, p: np.ndarray, x0: np.ndarray, steps: int, dt: float) -> float:
-    """Seconds per step of a straightforward numpy Euler loop (vectorised over edges)."""
+    """Seconds per step of a straightforward numpy Euler loop (vectorised over edges; best of
+    3, like the compiled and hand-written C paths)."""
     n = net.n
     ii, jj, w, b = _edges(net)
     om, amp, off = p[:n], p[n : 2 * n], p[2 * n : 3 * n]
     ar, ax = p[3 * n], p[3 * n + 1]
-    s = x0.reshape(n, 5).copy()
     theta = np.empty((steps, n))
-    t0 = time.perf_counter()
-    for k in range(steps):
-        phi, r, dr, x, dx = s.T
-        dphi = om + np.bincount(ii, w * r[jj] * np.sin(phi[jj] - phi[ii] - b), minlength=n)
-        ddr = ar * (ar / 4 * (amp - r) - dr)
-        ddx = ax * (ax / 4 * (off - x) - dx)
-        s = s + dt * np.column_stack([dphi, dr, ddr, dx, ddx])
-        theta[k] = s[:, 3] + s[:, 1] * np.cos(s[:, 0])
-    return (time.perf_counter() - t0) / steps
+    best = np.inf
+    for _ in range(3):
+        s = x0.reshape(n, 5).copy()
+        t0 = time.perf_counter()
+        for k in range(steps):
+            phi, r, dr, x, dx = s.T
+            dphi = om + np.bincount(ii, w * r[jj] * np.sin(phi[jj] - phi[ii] - b), minlength=n)
+            ddr = ar * (ar / 4 * (amp - r) - dr)
+            ddx = ax * (ax / 4 * (off - x) - dx)
+            s = s + dt * np.column_stack([dphi, dr, ddr, dx, ddx])
+            theta[k] = s[:, 3] + s[:, 1] * np.cos(s[:, 0])
+        best = min(best, time.perf_counter() - t0)
+    return best / steps
 
 
 def scipy_ivp(net: CpgNetwork, p: np.ndarray, x0: np.ndarray, steps: int, dt: float) -> float:
