@@ -102,3 +102,22 @@ def test_parameter_change_keeps_theta_continuous():
         th.append(m.y["theta"][0])
     jumps = np.abs(np.diff(th))
     assert jumps.max() < 0.03  # omega R dt = 0.0094 rad before; critically damped after
+
+
+def test_per_edge_settings_override_the_global_link():
+    net = CpgNetwork(chain(3, 5.0, TWO_PI / 3))
+    p = net.parameters()
+    x0 = net.random_state(np.random.default_rng(0))
+    names = net.graph.nodes
+    slow = LinkSettings(period="50ms", delay="100ms", policy="zero")
+    d = distributed_cpg(
+        net, p, x0, link=LinkSettings(period="10ms"), per_edge={(names[1], names[0]): slow}
+    )
+    m = Master(tick="10ms")
+    d.add_to(m)
+    links = m.run("2s").links
+    special = f"{names[0]}.pr->{names[1]}.from_{names[0]}"
+    assert links[special]["sent"] == 40 and links[special]["mean_latency_s"] == pytest.approx(0.1)
+    others = [v for k, v in links.items() if k != special]
+    assert len(others) == 3
+    assert all(v["sent"] == 200 and v["mean_latency_s"] == 0.0 for v in others)
