@@ -6,7 +6,14 @@ an adaptive reference, and the compile-and-cache path :func:`compile_function` t
 controller of the toolkit goes through.
 """
 
-from .compile import BufferedCall, CompileOptions, cache_dir, compile_function, find_compiler
+from .compile import (
+    BufferedCall,
+    CompileOptions,
+    cache_dir,
+    compile_function,
+    compile_loop,
+    find_compiler,
+)
 from .cpg import STATE_NAMES, CpgNetwork, oscillator_function
 from .errors import (
     CompilationError,
@@ -46,6 +53,7 @@ __all__ = [
     "cache_dir",
     "chain",
     "compile_function",
+    "compile_loop",
     "discrete_step",
     "find_compiler",
     "from_connection_graph",

@@ -31,6 +31,7 @@ __all__ = [
     "CompileOptions",
     "cache_dir",
     "compile_function",
+    "compile_loop",
     "find_compiler",
 ]
 
@@ -128,23 +129,178 @@ def compile_function(f: ca.Function, options: CompileOptions | None = None) -> c
         The compiler rejected the generated code (its output is in the message).
     """
     options = options or CompileOptions()
-    compiler = find_compiler(options.compiler)
+    compiler = _compiler_or_none(options)
     if compiler is None:
-        if options.fallback == "vm":
-            return f
+        return f
+    return _load(f.name(), _source(f), compiler, options)
+
+
+def compile_loop(
+    step: ca.Function,
+    n: int,
+    name: str,
+    per_step: tuple[int, ...] = (),
+    options: CompileOptions | None = None,
+) -> ca.Function:
+    """Compile ``n`` repetitions of ``step`` as one C loop (what ``mapaccum`` computes).
+
+    ``step`` maps ``(x, u_1, ..., u_k) -> (x_next, y_1, ..., y_m)``. The returned function
+    maps ``(x0, U_1, ..., U_k) -> (x_end, Y_1, ..., Y_m)``: the inputs listed in
+    ``per_step`` take one column per step (shape ``(nnz, n)``), the others are shared by all
+    steps; ``Y_j`` has column ``i`` = ``y_j`` of step ``i``. CasADi's nested ``mapaccum``
+    copies the state, every shared input and every output at each nesting level and step,
+    and calls the step out of line. Here the code generator's step is inlined into a plain C
+    loop that swaps two state buffers and writes outputs in place, so gcc also hoists the
+    loads of shared inputs: the 5-oscillator chain ran ~2x faster (at or below the
+    hand-written C loop of ``benchmarks/bench_cpg.py``), the 1,000-ring compiled in ~1 s
+    instead of ~3.5 s.
+
+    Parameters
+    ----------
+    step
+        The one-step function (SX or MX). Its first input and output are the state.
+    n
+        Steps per call (>= 1).
+    name
+        Name of the compiled function.
+    per_step
+        Indices (>= 1) of the inputs that change from step to step.
+    options
+        Compiler and cache settings. Under ``fallback="vm"`` without a compiler, the
+        equivalent ``mapaccum`` expression is returned, uncompiled.
+
+    Returns
+    -------
+    casadi.Function
+    """
+    options = options or CompileOptions()
+    n_in = step.n_in()
+    if n < 1 or step.nnz_in(0) != step.nnz_out(0) or not all(0 < i < n_in for i in per_step):
+        raise CompilationError(
+            f"compile_loop({name!r}): needs n >= 1 (got {n}), a state of the same size in "
+            f"input 0 and output 0 (got {step.nnz_in(0)} and {step.nnz_out(0)}) and per-step "
+            f"input indices in 1..{n_in - 1} (got {per_step})"
+        )
+    compiler = _compiler_or_none(options)
+    if compiler is None:
+        return _mapaccum_loop(step, n, name, per_step)
+    ins = step.sx_in() if step.is_a("SXFunction") else step.mx_in()
+    one = ca.Function(f"{name}_step", ins, step.call(ins), step.name_in(), step.name_out())
+    step_src = _source(one)
+    # Let gcc inline the step into the loop (and hoist the loads of shared inputs out of it):
+    # the step is the code generator's first function, ``casadi_f0``.
+    head = "static int casadi_f0("
+    if head not in step_src:  # pragma: no cover - a CasADi code generator we do not know
+        raise CompilationError(
+            f"compile_loop({name!r}): CasADi {ca.__version__} generated no '{head}'; "
+            "use compile_function on a mapaccum instead"
+        )
+    step_src = step_src.replace(
+        head, "static inline __attribute__((always_inline)) int casadi_f0(", 1
+    )
+    src = step_src + _loop_source(one, n, name, per_step)
+    return _load(name, src, compiler, options)
+
+
+def _mapaccum_loop(step: ca.Function, n: int, name: str, per_step: tuple[int, ...]):
+    acc = step.mapaccum(f"{name}_acc", n, [0], [0])
+    ins = [
+        ca.MX.sym(f"i{i}", step.size1_in(i), step.size2_in(i) * (n if i in per_step else 1))
+        for i in range(step.n_in())
+    ]
+    args = [a if (i == 0 or i in per_step) else ca.repmat(a, 1, n) for i, a in enumerate(ins)]
+    outs = acc(*args)
+    outs = [outs] if isinstance(outs, ca.MX) else list(outs)
+    return ca.Function(name, ins, [outs[0][:, -1], *outs[1:]])
+
+
+def _loop_source(one: ca.Function, n: int, name: str, per_step: tuple[int, ...]) -> str:
+    """C of the loop over the generated ``<name>_step`` with CasADi's external interface."""
+    n_in, n_out, nx = one.n_in(), one.n_out(), one.nnz_in(0)
+    sp_in = [(one.nnz_in(i), n if i in per_step else 1) for i in range(n_in)]
+    sp_out = [(nx, 1)] + [(one.nnz_out(j), n) for j in range(1, n_out)]
+    st = f"{name}_step"
+    lines = [f"/* {name}: {n} steps of {st} in one loop (loco-cosim compile_loop) */"]
+    for tag, sps in (("in", sp_in), ("out", sp_out)):
+        for i, (r, c) in enumerate(sps):
+            lines.append(f"static const casadi_int {name}_s{tag}{i}[3] = {{{r}, {c}, 1}};")
+    set_args = "\n".join(
+        f"    sarg[{i}] = arg[{i}] ? arg[{i}] + k * {one.nnz_in(i)} : 0;"
+        if i in per_step
+        else f"    sarg[{i}] = arg[{i}];"
+        for i in range(1, n_in)
+    )
+    set_res = "\n".join(
+        f"    sres[{j}] = res[{j}] ? res[{j}] + k * {one.nnz_out(j)} : 0;" for j in range(1, n_out)
+    )
+    names_in = " ".join(f'case {i}: return "{one.name_in(i)}";' for i in range(n_in))
+    names_out = " ".join(f'case {j}: return "{one.name_out(j)}";' for j in range(n_out))
+    case_in = " ".join(f"case {i}: return {name}_sin{i};" for i in range(n_in))
+    case_out = " ".join(f"case {j}: return {name}_sout{j};" for j in range(n_out))
+    lines.append(f"""
+CASADI_SYMBOL_EXPORT int {name}(const casadi_real** arg, casadi_real** res, casadi_int* iw,
+                                casadi_real* w, int mem) {{
+  casadi_int k, i;
+  const casadi_real** sarg = arg + {n_in};
+  casadi_real** sres = res + {n_out};
+  casadi_real *xa = w, *xb = w + {nx}, *tmp;
+  casadi_real* sw = w + {2 * nx};
+  if (arg[0]) {{ for (i = 0; i < {nx}; ++i) xa[i] = arg[0][i]; }}
+  else {{ for (i = 0; i < {nx}; ++i) xa[i] = 0.; }}
+  for (k = 0; k < {n}; ++k) {{
+    sarg[0] = xa;
+{set_args}
+    sres[0] = xb;
+{set_res}
+    if (casadi_f0(sarg, sres, iw, sw, 0)) return 1;
+    tmp = xa; xa = xb; xb = tmp;
+  }}
+  if (res[0]) {{ for (i = 0; i < {nx}; ++i) res[0][i] = xa[i]; }}
+  return 0;
+}}
+CASADI_SYMBOL_EXPORT casadi_int {name}_n_in(void) {{ return {n_in}; }}
+CASADI_SYMBOL_EXPORT casadi_int {name}_n_out(void) {{ return {n_out}; }}
+CASADI_SYMBOL_EXPORT const char* {name}_name_in(casadi_int i) {{
+  switch (i) {{ {names_in} default: return 0; }}
+}}
+CASADI_SYMBOL_EXPORT const char* {name}_name_out(casadi_int i) {{
+  switch (i) {{ {names_out} default: return 0; }}
+}}
+CASADI_SYMBOL_EXPORT const casadi_int* {name}_sparsity_in(casadi_int i) {{
+  switch (i) {{ {case_in} default: return 0; }}
+}}
+CASADI_SYMBOL_EXPORT const casadi_int* {name}_sparsity_out(casadi_int i) {{
+  switch (i) {{ {case_out} default: return 0; }}
+}}
+CASADI_SYMBOL_EXPORT int {name}_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw,
+                                      casadi_int* sz_w) {{
+  {st}_work(sz_arg, sz_res, sz_iw, sz_w);
+  *sz_arg += {n_in}; *sz_res += {n_out}; *sz_w += {2 * nx};
+  return 0;
+}}
+""")
+    return "\n".join(lines)
+
+
+def _compiler_or_none(options: CompileOptions) -> str | None:
+    compiler = find_compiler(options.compiler)
+    if compiler is None and options.fallback != "vm":
         raise CompilerNotFoundError(
             "no C compiler found (looked for $CC, gcc, cc, clang) to build CasADi's generated "
             "code; install one (e.g. 'apt-get install gcc'), set CC, or pass "
             "CompileOptions(fallback='vm') to run in CasADi's slower virtual machine"
         )
-    src = _source(f)
+    return compiler
+
+
+def _load(name: str, src: str, compiler: str, options: CompileOptions) -> ca.Function:
     key_text = "\n".join([src, compiler, *options.flags, *options.extra_link, ca.__version__])
     key = hashlib.sha256(key_text.encode()).hexdigest()[:24]
     folder = cache_dir(options)
-    lib = folder / f"{f.name()}_{key}.so"
+    lib = folder / f"{name}_{key}.so"
     if not lib.exists():
         _build(src, lib, compiler, options)
-    return ca.external(f.name(), str(lib))
+    return ca.external(name, str(lib))
 
 
 def _build(src: str, lib: Path, compiler: str, options: CompileOptions) -> None:

@@ -1,9 +1,10 @@
 """Fixed-step integrators compiled to C, batch evaluation, and an adaptive reference.
 
 * :func:`discrete_step` turns a continuous ``f(x, p)`` into one explicit Euler or RK4 step.
-* :class:`Simulator` compiles a block of ``chunk`` steps (CasADi ``mapaccum``) and a single
-  step, and runs any number of steps by calling them through pre-bound buffers; parameters
-  may change at any step (the state carries over, so ``theta`` stays continuous).
+* :class:`Simulator` compiles a block of ``chunk`` steps (one C loop,
+  :func:`~oscillators.compile.compile_loop`) and a single step, and runs any number of
+  steps by calling them through pre-bound buffers; parameters may change at any step (the
+  state carries over, so ``theta`` stays continuous).
 * :meth:`Simulator.run_batch` evaluates a population of parameter sets at once (``map`` over
   threads of the compiled block).
 * :func:`reference_solution` integrates the same ODE with CVODES at tight tolerances.
@@ -18,7 +19,7 @@ import casadi as ca
 import numpy as np
 
 from ._checks import finite_vector
-from .compile import BufferedCall, CompileOptions, compile_function
+from .compile import BufferedCall, CompileOptions, compile_function, compile_loop
 from .errors import ParameterError
 
 __all__ = [
@@ -76,23 +77,20 @@ def discrete_step(
     return ca.Function(f"{f.name()}_{method}", [x, p, dt], [xn], ["x", "p", "dt"], ["x_next"])
 
 
-def _block(step: ca.Function, out: ca.Function | None, n: int) -> ca.Function:
-    """``n`` steps: inputs ``(x0, p, dt)``, outputs ``(x_end, Y)`` with ``Y`` per step."""
+def _block(
+    step: ca.Function, out: ca.Function | None, n: int, options: CompileOptions
+) -> ca.Function:
+    """``n`` compiled steps: inputs ``(x0, p, dt)``, outputs ``(x_end, Y)``, ``Y`` per step."""
     sym = ca.SX.sym if step.is_a("SXFunction") else ca.MX.sym
     x, p, dt = sym("x", step.size1_in(0)), sym("p", step.size1_in(1)), sym("dt")
     xn = step(x, p, dt)
     y = out(xn) if out is not None else xn
-    one = ca.Function(f"{step.name()}_o", [x, p, dt], [xn, y])
+    name = f"{step.name()}_b{n}"
     if n == 1:
-        return ca.Function(
-            f"{step.name()}_b1", [x, p, dt], [xn, y], ["x0", "p", "dt"], ["x_end", "y"]
-        )
-    acc = one.mapaccum(f"{step.name()}_acc", n, [0], [0])
-    xm, pm, dtm = ca.MX.sym("x", x.shape[0]), ca.MX.sym("p", p.shape[0]), ca.MX.sym("dt")
-    xs, ys = acc(xm, ca.repmat(pm, 1, n), ca.repmat(dtm, 1, n))
-    return ca.Function(
-        f"{step.name()}_b{n}", [xm, pm, dtm], [xs[:, -1], ys], ["x0", "p", "dt"], ["x_end", "y"]
-    )
+        one = ca.Function(name, [x, p, dt], [xn, y], ["x0", "p", "dt"], ["x_end", "y"])
+        return compile_function(one, options)
+    one = ca.Function(f"{step.name()}_o", [x, p, dt], [xn, y], ["x0", "p", "dt"], ["x_end", "y"])
+    return compile_loop(one, n, name, (), options)
 
 
 @dataclass
@@ -166,7 +164,7 @@ class Simulator:
         key = (n, states)
         if key not in self._fns:
             out = None if states else self.output
-            self._fns[key] = compile_function(_block(self.step, out, n), self.options)
+            self._fns[key] = _block(self.step, out, n, self.options)
         return self._fns[key]
 
     def stepper(self) -> BufferedCall:

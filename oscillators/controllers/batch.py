@@ -1,11 +1,11 @@
 """Batch evaluation of a controller over a population, in closed loop with a servo lag.
 
-A block of ``chunk`` steps of ``[controller step; servo lag]`` is accumulated with
-CasADi's ``mapaccum`` and mapped over the population (serially by default: CasADi's
-thread map measured ~3x slower on the shared 2-core machine; ``threads > 1`` opts in);
-the whole block runs in compiled C. Open-loop controllers ignore the measured positions,
-so the lag only adds a few flops; closed-loop ones (neural oscillator, inverse sinusoid)
-see the lag's output.
+A block of ``chunk`` steps of ``[controller step; servo lag]`` is compiled as one C loop
+(:func:`~oscillators.compile.compile_loop`) and mapped over the population (serially by
+default: CasADi's thread map measured ~3x slower on the shared 2-core machine;
+``threads > 1`` opts in); the whole block runs in compiled C. Open-loop controllers
+ignore the measured positions, so the lag only adds a few flops; closed-loop ones
+(neural oscillator, inverse sinusoid) see the lag's output.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..compile import BufferedCall, compile_function
+from ..compile import BufferedCall, compile_loop
 from .errors import ControllerParameterError
 from .servo import ServoLag, ServoLimits
 
@@ -44,7 +44,7 @@ class BatchResult:
 
 
 def _block(controller, n: int) -> ca.Function:
-    """``(w0, q, t (1 x n), dt, lim, a) -> (w_end, U, Y)`` over ``n`` steps, ``w = [z, y]``."""
+    """Compiled ``(w0, q, t (1 x n), dt, lim, a) -> (w_end, U, Y)``: ``n`` steps, ``w = [z, y]``."""
     step = controller.step_function
     nz, nm = step.size1_in(0), controller.n_modules
     w = ca.SX.sym("w", nz + nm)
@@ -57,19 +57,14 @@ def _block(controller, n: int) -> ca.Function:
     # flushed to 0 below 1e-280 rad so it never runs through (slow) subnormal numbers
     err = (y - u) * a
     y_next = u + ca.if_else(ca.fabs(err) < 1e-280, 0, err)
-    one = ca.Function("one", [w, q, t, dt, lim, a], [ca.vertcat(z_next, y_next), u, y])
-    acc = one.mapaccum("acc", n, [0], [0])
-    wm, qm = ca.MX.sym("w", nz + nm), ca.MX.sym("q", q.shape[0])
-    tm, dtm, am = ca.MX.sym("t", 1, n), ca.MX.sym("dt"), ca.MX.sym("a")
-    limm = ca.MX.sym("lim", 2 * nm + 1)
-    ws, us, ys = acc(wm, ca.repmat(qm, 1, n), tm, dtm, ca.repmat(limm, 1, n), am)
-    return ca.Function(
-        f"{controller.kind}_{nm}_blk{n}",
-        [wm, qm, tm, dtm, limm, am],
-        [ws[:, -1], us, ys],
+    one = ca.Function(
+        "one",
+        [w, q, t, dt, lim, a],
+        [ca.vertcat(z_next, y_next), u, y],
         ["w0", "q", "t", "dt", "lim", "a"],
         ["w_end", "U", "Y"],
     )
+    return compile_loop(one, n, f"{controller.kind}_{nm}_blk{n}", (2,), controller.options)
 
 
 def population_function(controller, n: int, m: int, threads: int = 1) -> ca.Function:
@@ -79,7 +74,7 @@ def population_function(controller, n: int, m: int, threads: int = 1) -> ca.Func
     if key not in cache:
         bkey = ("block", n)
         if bkey not in cache:
-            cache[bkey] = compile_function(_block(controller, n), controller.options)
+            cache[bkey] = _block(controller, n)
         blk = cache[bkey]
         # inputs 2..5 (t, dt, lim, a) are shared by every member
         if threads > 1:

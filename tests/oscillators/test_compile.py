@@ -6,29 +6,63 @@ import pytest
 
 from oscillators import (
     BufferedCall,
+    CompilationError,
     CompileOptions,
     CompilerNotFoundError,
     CpgNetwork,
     chain,
     compile_function,
+    compile_loop,
     ring,
 )
-from oscillators.integrate import _block, discrete_step
+from oscillators.integrate import discrete_step
+
+VM = CompileOptions(compiler="/nonexistent/cc", fallback="vm")
 
 
-def _cpg_block(n=5):
+def _cpg_step(n=5):
     net = CpgNetwork(chain(n, 5.0, 2 * np.pi / n))
-    return net, _block(discrete_step(net.ode, "euler"), net.output_function(), 50)
+    step, out = discrete_step(net.ode, "euler"), net.output_function()
+    x, p, dt = ca.SX.sym("x", step.size1_in(0)), ca.SX.sym("p", step.size1_in(1)), ca.SX.sym("dt")
+    xn = step(x, p, dt)
+    return net, ca.Function("one", [x, p, dt], [xn, out(xn)])
 
 
 def test_compiled_equals_symbolic(tmp_path):
-    net, f = _cpg_block()
-    g = compile_function(f, CompileOptions(cache=tmp_path))
+    net, one = _cpg_step()
+    f = compile_loop(one, 50, "cpg_blk50", options=VM)  # symbolic mapaccum, not compiled
+    g = compile_loop(one, 50, "cpg_blk50", options=CompileOptions(cache=tmp_path))
+    h = compile_function(one, CompileOptions(cache=tmp_path))
+    assert not f.is_a("External") and g.is_a("External") and h.is_a("External")
     rng = np.random.default_rng(3)
     for _ in range(3):
         x0, p = net.random_state(rng), net.parameters(amplitude=rng.uniform(0, 1, 5))
         for a, b in zip(f(x0, p, 0.01), g(x0, p, 0.01), strict=True):
             np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=0, atol=1e-12)
+        for a, b in zip(one(x0, p, 0.01), h(x0, p, 0.01), strict=True):
+            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=0, atol=1e-12)
+
+
+def test_loop_with_per_step_inputs_matches_a_python_loop(tmp_path):
+    x, u, c = ca.SX.sym("x", 2), ca.SX.sym("u"), ca.SX.sym("c", 2)
+    one = ca.Function("lag", [x, c, u], [c[0] * x + u * c[1], ca.sin(x), x[0] * u])
+    n = 7
+    us = np.linspace(-1.0, 2.0, n)
+    x0, cv = np.array([0.3, -0.2]), np.array([0.9, 0.5])
+    for opts in (VM, CompileOptions(cache=tmp_path)):
+        f = compile_loop(one, n, "lag_loop", per_step=(2,), options=opts)
+        x_end, y1, y2 = (np.asarray(v) for v in f(x0, cv, us.reshape(1, n)))
+        xk, ref1, ref2 = x0.copy(), [], []
+        for k in range(n):
+            xn, a, b = (np.asarray(v).ravel() for v in one(xk, cv, us[k]))
+            ref1.append(a)
+            ref2.append(b)
+            xk = xn
+        np.testing.assert_allclose(x_end.ravel(), xk, atol=1e-14)
+        np.testing.assert_allclose(y1, np.array(ref1).T, atol=1e-14)
+        np.testing.assert_allclose(y2, np.array(ref2).T, atol=1e-14)
+    with pytest.raises(CompilationError, match="per-step"):
+        compile_loop(one, n, "bad", per_step=(0,), options=VM)
 
 
 def test_mapped_and_flat_expressions_agree(tmp_path):
@@ -70,8 +104,8 @@ def test_missing_compiler_is_a_clear_error_and_vm_fallback_is_opt_in(tmp_path):
 
 
 def test_buffered_call_matches_plain_call(tmp_path):
-    net, f = _cpg_block(3)
-    g = compile_function(f, CompileOptions(cache=tmp_path))
+    net, one = _cpg_step(3)
+    g = compile_loop(one, 50, "cpg3_blk50", options=CompileOptions(cache=tmp_path))
     b = BufferedCall(g)
     x0, p = net.random_state(np.random.default_rng(1)), net.parameters()
     b.inputs[0][:] = x0
