@@ -3,7 +3,7 @@
 Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
 
 * ``cosim_overhead_pct``        (time through the master - time of a hand-written loop) /
-  time through the master, in %, for the Y-bot with its distributed CPG (4 compiled
+  wall time through the master, in %, for the Y-bot with its distributed CPG (4 compiled
   oscillators, 8 links, a mux and the Exudyn plant, 10 ms steps, the signals of
   ``python -m cosim.run`` recorded in both); target <= 10 %
 * ``cosim_overhead_us_per_step`` the same difference per 10 ms macro step (us)
@@ -16,9 +16,11 @@ Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
   100-module distributed CPG ring (every link: 10 ms period, 20 ms delay, 5 % loss, hold)
 * ``ring100_rtf``               real-time factor of that ring
 
-Times are this process's CPU time (``time.process_time``, all its threads), best of the
-repeats: on the shared 2-core machine other jobs stretch wall times by up to 2x, which
-swamps a difference of a few %; the wall-time figure is printed as a comment alongside.
+The plant takes the same steps in both loops, but its time varies by several % from run to
+run on the shared 2-core machine, more than the difference sought. So both loops also time
+the plant's calls, and the overhead is the difference of the time spent *outside* the plant
+(best of the interleaved repeats), relative to the master's total wall time; the plain
+difference of total wall times is printed as a comment alongside.
 
 The plant advances in place: :class:`cosim.RobotPlant` writes the set-points and continues
 the same Exudyn solver every macro step (``RobotSim.advance``); the hand-written loop does the
@@ -41,20 +43,25 @@ from cosim.experiment import RunConfig, build_master
 from oscillators import BufferedCall, CpgNetwork, ring
 
 
-def through_master(duration: float) -> tuple[tuple[float, float], np.ndarray, int]:
-    """(CPU, wall) time (s), the joint angles (rad) and macro steps of the Y-bot run."""
+def through_master(duration: float) -> tuple[float, float, np.ndarray, int]:
+    """Wall time (s), the plant's share of it (s), joint angles (rad), macro steps."""
     m, _info = build_master(RunConfig(morphology="ybot", duration=duration))
     m.initialize()
-    t0, c0 = time.perf_counter(), time.process_time()
+    plant = m.components["plant"]
+    t0 = time.perf_counter()
     res = m.run(duration)
-    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    wall = time.perf_counter() - t0
     q = res["plant.q"][1]
     m.close()
-    return (cpu, wall), q, len(q) - 1
+    return wall, plant.wall_time, q, len(q) - 1
 
 
-def direct_loop(duration: float) -> tuple[tuple[float, float], np.ndarray]:
-    """The same experiment stepped by hand: modules (Jacobi), set-points, plant, records."""
+def direct_loop(duration: float) -> tuple[float, float, np.ndarray]:
+    """The same experiment stepped by hand: modules (Jacobi), set-points, plant, records.
+
+    Returns wall time (s), the plant's share (s: set-points, advance, reading the outputs,
+    the same calls as :class:`cosim.RobotPlant`) and the joint angles (rad).
+    """
     m, info = build_master(RunConfig(morphology="ybot", duration=duration))
     m.initialize()  # resets the components exactly as a master run would
     names = info["modules"]
@@ -73,13 +80,19 @@ def direct_loop(duration: float) -> tuple[tuple[float, float], np.ndarray]:
     rec_q, rec_pos, rec_pr, rec_theta = [sim.joint_positions().copy()], [], [], []
     rec_pos.append(sim.marker_pose()[1].copy())
     n_steps = round(duration / h)
-    t0, c0 = time.perf_counter(), time.process_time()
+    clock = time.perf_counter
+    in_plant = 0.0
+    t0 = clock()
     for _ in range(n_steps):
+        p0 = clock()
         sim.set_targets(theta)  # set-points valid at t drive the plant over [t, t + h]
         sim.advance(h)
-        rec_q.append(sim.joint_positions().copy())
+        q = sim.joint_positions()
         rel, pos = sim.marker_pose()
-        rec_pos.append((pos.copy(), np.arctan2(rel[1, 0], rel[0, 0]), rel[2, 2] > 0))
+        heading, upright = np.arctan2(rel[1, 0], rel[0, 0]), rel[2, 2] > 0
+        in_plant += clock() - p0
+        rec_q.append(q.copy())
+        rec_pos.append((pos.copy(), heading, upright))
         old = pr.copy()  # Jacobi: every module sees its neighbours' (phi, r) at t
         for k, (bc, s_in, p, s_out, th, ins) in enumerate(calls):
             for j, i_phi, i_r in ins:
@@ -91,29 +104,38 @@ def direct_loop(duration: float) -> tuple[tuple[float, float], np.ndarray]:
             theta[k] = th[0]
         rec_pr.append(pr.copy())
         rec_theta.append(theta.copy())
-    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    wall = clock() - t0
     m.close()
-    return (cpu, wall), np.array(rec_q)
+    return wall, in_plant, np.array(rec_q)
 
 
 def overhead(duration: float, repeats: int) -> dict[str, float]:
-    """Best-of-``repeats`` times of both loops (interleaved) and the overhead."""
-    wm, wd = [], []
+    """Best-of-``repeats`` (interleaved) time outside the plant in both loops, and the overhead.
+
+    The plant (Exudyn) takes the same steps in both loops but its time varies by several %
+    between runs on a shared machine, more than the difference sought; so the overhead is
+    the difference of the time spent *outside* the plant's calls, relative to the master's
+    total wall time.
+    """
+    rm, rd = [], []
     for _ in range(repeats):
-        w, q_master, n = through_master(duration)
-        wm.append(w)
-        w, q_direct = direct_loop(duration)
-        wd.append(w)
+        wall, in_plant, q_master, n = through_master(duration)
+        rm.append((wall - in_plant, wall))
+        wall, in_plant, q_direct = direct_loop(duration)
+        rd.append((wall - in_plant, wall))
     same = np.array_equal(q_master, q_direct)
-    diff = float(np.max(np.abs(q_master - q_direct)))
     if not same:
+        diff = float(np.max(np.abs(q_master - q_direct)))
         print(f"# WARNING: master and direct joint trajectories differ by up to {diff:.3g} rad")
-    best_m, best_d = min(c for c, _ in wm), min(c for c, _ in wd)
-    wall_m, wall_d = min(w for _, w in wm), min(w for _, w in wd)
+    outside_m, outside_d = min(r[0] for r in rm), min(r[0] for r in rd)
+    wall_m = min(r[1] for r in rm)
+    wall_d = min(r[1] for r in rd)
     return {
+        "pct": 100 * (outside_m - outside_d) / wall_m,
         "wall_pct": 100 * (wall_m - wall_d) / wall_m,
-        "pct": 100 * (best_m - best_d) / best_m,
-        "us_per_step": 1e6 * (best_m - best_d) / n,
+        "us_per_step": 1e6 * (outside_m - outside_d) / n,
+        "outside_master_us": 1e6 * outside_m / n,
+        "outside_direct_us": 1e6 * outside_d / n,
         "rtf_master": duration / wall_m,
         "rtf_direct": duration / wall_d,
         "identical": same,
@@ -173,8 +195,12 @@ def main() -> None:
     module_step_function(2)  # compile (or load from the cache) before timing anything
     ov = overhead(dur, rep)
     print(f"# Y-bot {dur:g} s, best of {rep}: trajectories identical: {ov['identical']}")
+    print(
+        f"# per 10 ms step outside the plant: master {ov['outside_master_us']:.0f} us, "
+        f"hand-written loop {ov['outside_direct_us']:.0f} us"
+    )
     print(f"BENCH cosim_overhead_pct {ov['pct']:.2f}")
-    print(f"# the same from wall times: {ov['wall_pct']:.2f} % (noisy on a shared machine)")
+    print(f"# from total wall times instead: {ov['wall_pct']:.2f} % (noisy: plant time varies)")
     print(f"BENCH cosim_overhead_us_per_step {ov['us_per_step']:.1f}")
     print(f"BENCH cosim_ybot_rtf {ov['rtf_master']:.2f}")
     print(f"BENCH direct_ybot_rtf {ov['rtf_direct']:.2f}", flush=True)
