@@ -109,14 +109,15 @@ def _save(fig, path: Path) -> str:
 
 
 def _video(folder: Path, table: np.ndarray, head: list[str], fps: int = 10) -> Path:
-    """Top view of the marker and its heading as an animated GIF (Pillow writer)."""
+    """Top view of the marker and its heading as an animated GIF (multibody's writer)."""
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    from multibody import save_animation
 
     col = {h: k for k, h in enumerate(head)}
     t, x, y, h = (table[:, col[k]] for k in ("t_s", "x_m", "y_m", "heading_rad"))
     every = max(1, int(round(1 / fps / max(t[1] - t[0], 1e-9))))
-    frames = range(0, len(t), every)
+    frames = list(range(0, len(t), every))
     fig, ax = plt.subplots(figsize=(4, 4))
     pad = 0.1
     ax.set(xlim=(x.min() - pad, x.max() + pad), ylim=(y.min() - pad, y.max() + pad))
@@ -125,16 +126,13 @@ def _video(folder: Path, table: np.ndarray, head: list[str], fps: int = 10) -> P
     (arrow,) = ax.plot([], [], "r-", lw=2)
     label = ax.set_title("")
 
-    def draw(k: int):
+    def draw(i: int) -> None:
+        k = frames[i]
         trail.set_data(x[: k + 1], y[: k + 1])
         arrow.set_data([x[k], x[k] + 0.05 * np.cos(h[k])], [y[k], y[k] + 0.05 * np.sin(h[k])])
         label.set_text(f"t = {t[k]:.1f} s")
-        return trail, arrow, label
 
-    anim = FuncAnimation(fig, draw, frames=frames, blit=False)
-    path = folder / "top_view.gif"
-    tmp = folder / ".top_view.tmp.gif"
-    anim.save(tmp, writer=PillowWriter(fps=fps))
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    try:
+        return save_animation(fig, draw, len(frames), folder / "top_view.gif", fps)
+    finally:
+        plt.close(fig)
