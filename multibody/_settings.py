@@ -57,14 +57,19 @@ CONTACT_PRESETS: dict[str, ContactSettings] = {
 class SolverSettings:
     """Generalized-alpha settings (the levers measured in ENGINES.md).
 
+    The defaults (2 ms, spectral radius 0.5, relative tolerance 1e-2) were chosen by measuring
+    CPU time and the crawl distance against :meth:`SimSettings.reference` on the validation gaits
+    of Minibot, Y-bot and Lizard (``docs/multibody.md``, performance); the numerical damping of
+    the lower spectral radius cuts the Newton iterations at contact and servo kinks by ~40 %.
+
     Parameters
     ----------
     step_size : float
-        Maximum step, s.
+        Maximum step, s (contact events cut steps shorter).
     spectral_radius : float
         Generalized-alpha spectral radius at infinity (1.0 blew up on contact).
     relative_tolerance : float
-        Newton relative tolerance.
+        Newton relative tolerance (relative to the step's initial residual).
     absolute_tolerance : float
         Newton absolute tolerance.
     modified_newton : bool
@@ -83,9 +88,9 @@ class SolverSettings:
         Use the EigenDense linear solver (fast for these small systems).
     """
 
-    step_size: float = 1.0e-3
-    spectral_radius: float = 0.8
-    relative_tolerance: float = 3.0e-3
+    step_size: float = 2.0e-3
+    spectral_radius: float = 0.5
+    relative_tolerance: float = 1.0e-2
     absolute_tolerance: float = 1.0e-10
     modified_newton: bool = True
     contractivity: float = 0.4

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -54,6 +55,15 @@ class RobotSim:
         ).copy()
         self._node_slices = [self._sys.mbs.GetNodeODE2Index(n) for n in self._sys.body_nodes]
         self._node_idx = np.array([np.arange(i, i + 7) for i in self._node_slices])
+        # columns: |v|^2 of each body, then |de/dt|^2 (= |omega|^2 / 4) of each body
+        n_b = len(self._node_slices)
+        self._sq_select = np.zeros((len(self._ode2_initial), 2 * n_b))
+        for bi, i in enumerate(self._node_slices):
+            self._sq_select[i : i + 3, bi] = 1.0
+            self._sq_select[i + 3 : i + 7, n_b + bi] = 1.0
+        self._sq_limits = np.repeat(
+            [self.settings.max_speed**2, (0.5 * self.settings.max_angular_speed) ** 2], n_b
+        )
         self.reset()
 
     # ------------------------------------------------------------------ properties
@@ -232,8 +242,16 @@ class RobotSim:
         3 position and 4 Euler-parameter coordinates; for unit Euler parameters e,
         |omega| = 2 |de/dt|.
         """
-        v = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates_t())[self._node_idx]
-        q = np.asarray(self._sys.mbs.systemData.GetODE2Coordinates())[self._node_idx]
+        sd = self._sys.mbs.systemData
+        v_all = np.asarray(sd.GetODE2Coordinates_t())
+        q_all = np.asarray(sd.GetODE2Coordinates())
+        # fast path: squared speed and (|omega|/2)^2 of every body in one product, against the
+        # squared limits; a NaN or inf fails a comparison and falls through to the detailed check
+        if ((v_all * v_all) @ self._sq_select <= self._sq_limits).all() and math.isfinite(
+            q_all.sum()
+        ):
+            return
+        v, q = v_all[self._node_idx], q_all[self._node_idx]
         finite = np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(v), axis=1)
         speed = np.where(finite, np.linalg.norm(v[:, :3], axis=1), np.inf)
         spin = np.where(finite, 2.0 * np.linalg.norm(v[:, 3:], axis=1), np.inf)
@@ -354,7 +372,7 @@ def build_robot(morph: Morphology, settings: SimSettings | None = None) -> Robot
     morph : Morphology
         The robot, e.g. from :func:`multibody.load_morphology`.
     settings : SimSettings, optional
-        Defaults: COF 0.8, the validated ``"default"`` contact, generalized-alpha, 1 ms steps.
+        Defaults: COF 0.8, the validated ``"default"`` contact, generalized-alpha, 2 ms steps.
 
     Returns
     -------
