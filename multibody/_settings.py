@@ -86,6 +86,11 @@ class SolverSettings:
         Smallest step before the solver gives up, s.
     dense : bool
         Use the EigenDense linear solver (fast for these small systems).
+    reuse_jacobian : bool
+        Keep the modified-Newton Jacobian from one :meth:`RobotSim.advance` to the next (Exudyn
+        recomputes it at the start of every ``SolveSteps`` call, ~0.5 ms for the Y-bot, i.e.
+        once per 10 ms set-point interval); it is still updated whenever the step size changed,
+        an item requests it (contact state switch) or Newton contracts too slowly.
     """
 
     step_size: float = 2.0e-3
@@ -99,6 +104,7 @@ class SolverSettings:
     use_recommended_step: bool = True
     min_step: float = 1.0e-7
     dense: bool = True
+    reuse_jacobian: bool = True
 
 
 @dataclass(frozen=True)

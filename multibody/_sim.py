@@ -25,6 +25,42 @@ def _ep_from_matrix(rot: np.ndarray) -> np.ndarray:
     return np.asarray(RotationMatrix2EulerParameters(rot))
 
 
+class _JacobianReuse:
+    """Solver hook that keeps the modified-Newton Jacobian across ``SolveSteps`` calls.
+
+    Exudyn requests a new Jacobian at the start of every ``SolveSteps``; with one call per
+    set-point interval that is one full (numerically differentiated) Jacobian per macro step.
+    Installed with ``SetUserFunctionComputeNewtonJacobian``, this skips that first computation
+    (the factorised matrix of the previous interval is kept) when the step size is the one the
+    matrix was computed for and no item signalled a Jacobian update; every other request runs
+    Exudyn's own computation. Newton's convergence test is unchanged, so only the iteration
+    count can change, not the tolerance of the solution.
+    """
+
+    def __init__(self) -> None:
+        self.interval_start = False  # set by RobotSim.advance before SolveSteps
+        self.step_size: float | None = None  # step size of the current matrix; None: no matrix
+        self.reused = 0
+
+    def __call__(self, solver, mbs, settings) -> bool:
+        if (
+            self.interval_start
+            and solver.it.currentStepSize == self.step_size
+            and not mbs.solverSignalJacobianUpdate
+        ):
+            self.interval_start = False
+            self.reused += 1
+            return True
+        self.interval_start = False
+        solver.SetUserFunctionComputeNewtonJacobian(mbs, None)  # Exudyn's own computation
+        try:
+            solver.ComputeNewtonJacobian(mbs, settings)
+        finally:
+            solver.SetUserFunctionComputeNewtonJacobian(mbs, self)
+        self.step_size = solver.it.currentStepSize
+        return True
+
+
 class RobotSim:
     """A robot in Exudyn that a co-simulation master can step.
 
@@ -48,6 +84,10 @@ class RobotSim:
         self._targets = np.zeros(self.n_joints)
         self._sim = self._make_settings()
         self._solver = exu.MainSolverImplicitSecondOrder()
+        self._jacobian_reuse: _JacobianReuse | None = None
+        if self.settings.solver.reuse_jacobian:
+            self._jacobian_reuse = _JacobianReuse()
+            self._solver.SetUserFunctionComputeNewtonJacobian(self._sys.mbs, self._jacobian_reuse)
         ode2 = self._sys.mbs.systemData.GetODE2Coordinates(configuration=_CFG.Initial)
         self._ode2_initial = np.asarray(ode2).copy()
         self._ref_coords = np.asarray(
@@ -90,7 +130,27 @@ class RobotSim:
     @property
     def solver_steps(self) -> int:
         """Time steps taken since the last reset."""
-        return int(self._solver.it.currentStepIndex)
+        return self._steps
+
+    def solver_statistics(self) -> dict[str, int]:
+        """Work done since the last reset (for benchmarks and tuning).
+
+        Returns
+        -------
+        dict
+            ``steps`` (accepted time steps), ``newton_iterations``, ``jacobians`` (computed),
+            ``jacobians_reused`` (kept across :meth:`advance` calls) and
+            ``discontinuous_iterations`` (contact/friction state iterations).
+        """
+        it = self._solver.it
+        reused = self._jacobian_reuse.reused if self._jacobian_reuse is not None else 0
+        return {
+            "steps": self._steps,
+            "newton_iterations": int(it.newtonStepsCount),
+            "jacobians": int(it.newtonJacobiCount) - reused,
+            "jacobians_reused": reused,
+            "discontinuous_iterations": int(it.discontinuousIterationsCount),
+        }
 
     def _make_settings(self):
         s = exu.SimulationSettings()
@@ -154,7 +214,11 @@ class RobotSim:
         self._sim.timeIntegration.endTime = self.settings.solver.step_size
         self._solver.InitializeSolver(mbs, self._sim)
         self._solver.it.endTime = 0.0
+        if self._jacobian_reuse is not None:
+            self._jacobian_reuse.step_size = None  # the re-initialised solver has no matrix yet
+            self._jacobian_reuse.reused = 0
         self._ticks = 0
+        self._steps = 0
         self._check(where="reset")
 
     def _coordinates_for(self, q: np.ndarray) -> np.ndarray:
@@ -222,7 +286,10 @@ class RobotSim:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
         ticks = int(round(dt * _TICKS_PER_S))
         self._solver.it.endTime = (self._ticks + ticks) / _TICKS_PER_S
+        if self._jacobian_reuse is not None:
+            self._jacobian_reuse.interval_start = True
         ok = self._solver.SolveSteps(self._sys.mbs, self._sim)
+        self._steps += max(0, int(self._solver.it.currentStepIndex) - 1)
         if not ok:
             t_fail = float(self._solver.it.currentTime)
             raise SimulationDiverged(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -136,3 +138,25 @@ def test_heading_roll_pitch_match_scipy(yaw, pitch, roll):
     rot = Rotation.from_euler("ZYX", [yaw, pitch, roll]).as_matrix()
     y, p, r = euler_angles_zyx(rot)
     assert (y, p, r) == pytest.approx((yaw, pitch, roll), abs=1e-9)
+
+
+def test_jacobian_reuse_across_advance_calls_keeps_the_solution():
+    """Keeping the Newton matrix between set-point intervals saves Jacobians, not accuracy."""
+    morph = load_morphology("minibot")
+    gait = SineGait((0.7, 0.7), (0.0, 2.0), 1.0)
+    runs = {}
+    for reuse in (True, False):
+        s = SimSettings()
+        sim = build_robot(morph, s.with_(solver=replace(s.solver, reuse_jacobian=reuse)))
+        d = run_gait(sim, gait, 3.0).displacement[:2]
+        runs[reuse] = (d, sim.solver_statistics())
+    (d_on, st_on), (d_off, st_off) = runs[True], runs[False]
+    assert st_off["jacobians_reused"] == 0
+    # most of the 300 set-point intervals start without a new Jacobian
+    assert st_on["jacobians_reused"] > 200
+    assert st_on["jacobians"] < st_off["jacobians"] - 200
+    # the step count covers at least 3 s at the 2 ms maximum step
+    assert st_on["steps"] >= 1500 and st_off["steps"] >= 1500
+    # same physics: the ~4 cm xy crawls agree within 5 % (measured 1.6 %; both are within
+    # 10 % of the stiff reference, test_robots.py)
+    assert np.linalg.norm(d_on - d_off) < 0.05 * np.linalg.norm(d_off)
