@@ -39,10 +39,26 @@ from multibody import (  # noqa: E402
 
 
 def rtf(name: str, settings: SimSettings, duration: float, repeats: int) -> float:
-    """Best-of-``repeats`` real-time factor of the first validation gait (wall clock)."""
+    """Best-of-``repeats`` real-time factor of the first validation gait (wall clock).
+
+    Also prints the solver's work per simulated second and the CPU time per Newton iteration
+    (Jacobians included), the figures that explain the real-time factor.
+    """
     sim = build_robot(load_morphology(name), settings)
     gait = validation_gaits(name)[0]
-    return max(run_gait(sim, gait, duration).real_time_factor for _ in range(repeats))
+    best, cpu = 0.0, np.inf
+    for _ in range(repeats):
+        c0 = time.process_time()
+        best = max(best, run_gait(sim, gait, duration).real_time_factor)
+        cpu = min(cpu, time.process_time() - c0)
+    st = sim.solver_statistics()
+    per_s = ", ".join(f"{k} {v / duration:.0f}" for k, v in st.items())
+    print(
+        f"# {name}: per simulated second {per_s}; CPU real-time factor {duration / cpu:.2f}, "
+        f"{1e6 * cpu / st['newton_iterations']:.0f} us CPU per Newton iteration",
+        flush=True,
+    )
+    return best
 
 
 def displacements(name: str, settings: SimSettings, duration: float) -> list[np.ndarray]:
