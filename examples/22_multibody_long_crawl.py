@@ -60,10 +60,10 @@ def plot(traces, path: Path) -> Path:
 
 
 def run(out_dir: Path, short: bool = False, robots=ROBOTS, duration: float | None = None) -> dict:
-    """Crawl each robot (100 s; short: Minibot for 6 s) and write CSV, PNG and JSON."""
+    """Crawl each robot (100 s; short: Minibot for 8 s) and write CSV, PNG and JSON."""
     out_dir = Path(out_dir)
     if short:
-        robots, duration = ("minibot",), duration or 6.0
+        robots, duration = ("minibot",), duration or 8.0
     duration = duration or 100.0
     traces, summary = [], {"duration_s": duration, "runs": {}}
     for name in robots:

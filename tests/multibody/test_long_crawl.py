@@ -20,9 +20,9 @@ def _assert_stable(summary: dict) -> None:
 
 
 def test_long_crawl_example_short(tmp_path, load_example):
-    # 8 s, not the example's 6 s short default: the first half holds the 1 s amplitude ramp, so
-    # at 6 s the halves differ by ~26 % even for the stiff reference (limit 30 %); at 8 s ~15 %
-    s = load_example(EXAMPLE).run(tmp_path, short=True, duration=8.0)
+    # the short mode runs 8 s: the first half holds the 1 s amplitude ramp, so at 6 s the
+    # halves differed by ~26 % even for the stiff reference (limit 30 %); at 8 s ~15 %
+    s = load_example(EXAMPLE).run(tmp_path, short=True)
     _assert_stable(s)
     assert s["all_ok"] and s["duration_s"] == 8.0
     for f in ("long_crawl_minibot.csv", "long_crawl.png", "long_crawl_summary.json"):
