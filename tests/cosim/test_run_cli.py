@@ -275,3 +275,17 @@ def test_params_file_sets_the_gait(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["ybot", "--params", str(gait), "--quiet", "--duration", "0.1s", "--no-plot"])
     assert "gait has 2 modules but the robot has 4" in capsys.readouterr().err
+
+
+def test_readme_main_job_completes_and_crawls(tmp_path, capsys):
+    """The README's first command at its built-in defaults (20 s): no solver failure, a crawl.
+
+    Short runs cannot catch a solver setting that fails late (a Jacobian-reuse default once
+    failed this job at 12.55 s while every 3 s validation gait passed).
+    """
+    out = tmp_path / "main"
+    assert main(["ybot", "--delay", "50ms", "--out", str(out), "--quiet", "--no-plot"]) == 0
+    res = json.loads((out / "summary.json").read_text())["results"]
+    assert res["upright_at_end"]
+    assert 0.3 < res["distance_m"] < 1.0  # 55 cm measured with the validated defaults
+    assert res["phase_lag"]["max_abs_error_rad"] < 0.6
