@@ -12,15 +12,12 @@ Run: python examples/40_cosim_fig8_convergence.py [--short] [--out DIR]
 
 from __future__ import annotations
 
-import argparse
-import csv
-import io
 from pathlib import Path
 
 import numpy as np
+from _common import cli, save_csv, save_figure, save_json
 
 from cosim.paper import ChainSetup, convergence_trial
-from cosim.result import atomic_write_text, dump_json
 
 POLICIES = ("zero", "hold")
 
@@ -94,11 +91,11 @@ def _write(out: Path, rows, summary: dict) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(["system", "comm_steps", "policy", "trial", "cycles_to_converge"])
-    w.writerows(rows)
-    atomic_write_text(out / "fig8_convergence.csv", buf.getvalue())
+    save_csv(
+        out / "fig8_convergence.csv",
+        ["system", "comm_steps", "policy", "trial", "cycles_to_converge"],
+        rows,
+    )
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for ax, system in zip(axes, ("chain", "snake"), strict=True):
         for policy, mk in zip(POLICIES, ("o", "s"), strict=True):
@@ -118,21 +115,9 @@ def _write(out: Path, rows, summary: dict) -> None:
     axes[0].set_ylabel("cycles to converge (all lags within 0.1 rad)")
     fig.suptitle("Fig. 8: convergence vs communication step (missing points: not converged)")
     fig.tight_layout()
-    tmp = out / ".fig8_convergence.tmp.png"
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(out / "fig8_convergence.png")
-    dump_json(out / "fig8_convergence.json", summary)
-
-
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--short", action="store_true", help="a few points only (CI)")
-    ap.add_argument("--out", default="out/fig8", help="output folder")
-    args = ap.parse_args()
-    s = run(args.out, args.short)
-    print({k: v for k, v in s.items() if k.endswith("fit")})
+    save_figure(fig, out / "fig8_convergence.png")
+    save_json(out / "fig8_convergence.json", summary)
 
 
 if __name__ == "__main__":
-    main()
+    cli(run, __doc__.splitlines()[0])

@@ -10,15 +10,12 @@ Run: python examples/41_cosim_fig9_delay.py [--short] [--out DIR]
 
 from __future__ import annotations
 
-import argparse
-import csv
-import io
 from pathlib import Path
 
 import numpy as np
+from _common import cli, save_csv, save_figure, save_json
 
 from cosim.paper import ChainSetup, body_reference_lags, delay_trial
-from cosim.result import atomic_write_text, dump_json
 
 POLICIES = ("hold", "zero", "extrapolate")
 COMM_PERIOD = 0.05
@@ -81,11 +78,11 @@ def _write(out: Path, rows, summary: dict) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(["system", "delay_s", "policy", "trial", "mean_error_rad", "max_error_rad"])
-    w.writerows(rows)
-    atomic_write_text(out / "fig9_delay.csv", buf.getvalue())
+    save_csv(
+        out / "fig9_delay.csv",
+        ["system", "delay_s", "policy", "trial", "mean_error_rad", "max_error_rad"],
+        rows,
+    )
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for key, d in summary.items():
         if not isinstance(d, dict) or "delay_s" not in d:
@@ -101,21 +98,9 @@ def _write(out: Path, rows, summary: dict) -> None:
     )
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    tmp = out / ".fig9_delay.tmp.png"
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(out / "fig9_delay.png")
-    dump_json(out / "fig9_delay.json", summary)
-
-
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--short", action="store_true", help="a few points only (CI)")
-    ap.add_argument("--out", default="out/fig9", help="output folder")
-    args = ap.parse_args()
-    s = run(args.out, args.short)
-    print(s["chain_hold"], s["snake_hold"])
+    save_figure(fig, out / "fig9_delay.png")
+    save_json(out / "fig9_delay.json", summary)
 
 
 if __name__ == "__main__":
-    main()
+    cli(run, __doc__.splitlines()[0])
