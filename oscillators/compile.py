@@ -151,7 +151,7 @@ def compile_loop(
     copies the state, every shared input and every output at each nesting level and step,
     and calls the step out of line. Here the code generator's step is inlined into a plain C
     loop that swaps two state buffers and writes outputs in place, so gcc also hoists the
-    loads of shared inputs: the 5-oscillator chain ran ~2x faster (at or below the
+    loads of shared inputs: the 5-oscillator chain ran ~1.5-2x faster (1.3-1.8x the
     hand-written C loop of ``benchmarks/bench_cpg.py``), the 1,000-ring compiled in ~1 s
     instead of ~3.5 s.
 

@@ -86,11 +86,8 @@ def _block(
     xn = step(x, p, dt)
     y = out(xn) if out is not None else xn
     name = f"{step.name()}_b{n}"
-    if n == 1:
-        one = ca.Function(name, [x, p, dt], [xn, y], ["x0", "p", "dt"], ["x_end", "y"])
-        return compile_function(one, options)
-    one = ca.Function(f"{step.name()}_o", [x, p, dt], [xn, y], ["x0", "p", "dt"], ["x_end", "y"])
-    return compile_loop(one, n, name, (), options)
+    one = ca.Function(name, [x, p, dt], [xn, y], ["x0", "p", "dt"], ["x_end", "y"])
+    return compile_function(one, options) if n == 1 else compile_loop(one, n, name, (), options)
 
 
 @dataclass
