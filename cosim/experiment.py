@@ -257,6 +257,9 @@ def run_experiment(cfg: RunConfig, progress: bool | None = None) -> dict:
         "results": summarise(res, info, cfg, wall),
         "files": {},
     }
+    plant_sim = getattr(m.components.get("plant"), "sim", None)
+    if plant_sim is not None:  # the Exudyn solver's work, incl. recovered failures
+        summary["results"]["plant_solver"] = plant_sim.solver_statistics()
     if cfg.outputs.write:
         folder = _out_folder(cfg)
         summary["files"] = write_outputs(folder, res, info, summary, cfg)

@@ -144,6 +144,12 @@ def format_summary(summary: dict) -> str:
         f"messages: {lk['sent']} sent, {lk['delivered']} delivered, {lk['lost']} lost "
         f"({100 * lk['loss_ratio']:.1f} %), {lk['stale']} stale"
     )
+    ps = r.get("plant_solver")
+    if ps:
+        lines.append(
+            f"plant solver: {ps['steps']} steps, {ps['newton_iterations']} Newton iterations, "
+            f"{ps['jacobians']} Jacobians, {ps['recoveries']} failed intervals solved again"
+        )
     if summary.get("files"):
         lines.append(f"output: {summary['files']['summary'].rsplit('/', 1)[0]}")
     return "\n".join(lines)

@@ -139,17 +139,26 @@ class RobotSim:
         -------
         dict
             ``steps`` (accepted time steps), ``newton_iterations``, ``jacobians`` (computed),
-            ``jacobians_reused`` (kept across :meth:`advance` calls) and
-            ``discontinuous_iterations`` (contact/friction state iterations).
+            ``jacobians_reused`` (kept across :meth:`advance` calls),
+            ``discontinuous_iterations`` (contact/friction state iterations) and
+            ``recoveries`` (intervals solved again after an Exudyn failure, see
+            :meth:`advance`).
         """
         it = self._solver.it
+        raw = {
+            "newton_iterations": int(it.newtonStepsCount),
+            "jacobians": int(it.newtonJacobiCount),
+            "discontinuous_iterations": int(it.discontinuousIterationsCount),
+        }
+        raw = {k: v + self._counts_base.get(k, 0) for k, v in raw.items()}
         reused = self._jacobian_reuse.reused if self._jacobian_reuse is not None else 0
         return {
             "steps": self._steps,
-            "newton_iterations": int(it.newtonStepsCount),
-            "jacobians": int(it.newtonJacobiCount) - reused,
+            "newton_iterations": raw["newton_iterations"],
+            "jacobians": raw["jacobians"] - reused,
             "jacobians_reused": reused,
-            "discontinuous_iterations": int(it.discontinuousIterationsCount),
+            "discontinuous_iterations": raw["discontinuous_iterations"],
+            "recoveries": self._recoveries,
         }
 
     def _make_settings(self):
@@ -219,6 +228,8 @@ class RobotSim:
             self._jacobian_reuse.reused = 0
         self._ticks = 0
         self._steps = 0
+        self._counts_base: dict[str, int] = {}
+        self._recoveries = 0
         self._check(where="reset")
 
     def _coordinates_for(self, q: np.ndarray) -> np.ndarray:
@@ -277,30 +288,111 @@ class RobotSim:
     def advance(self, dt: float) -> None:
         """Advance the simulation by ``dt`` seconds (continuing the same solver).
 
+        If Exudyn fails within the interval (its step size shrinks to the minimum without
+        Newton converging, which happens rarely on stick/slip and servo-saturation kinks, from
+        the solver's internal history rather than from the physics), the interval is solved
+        again from its start state with a freshly initialised solver: first with the same
+        settings, then with full Newton at a quarter of the step size. Both are the validated
+        model; each retry is counted in :meth:`solver_statistics` (``recoveries``).
+
         Raises
         ------
         SimulationDiverged
-            Solver failure, NaN, or a body faster than the settings' limits.
+            Solver failure that the retries did not resolve, NaN, or a body faster than the
+            settings' limits.
         """
         if not dt > 0.0:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
         ticks = int(round(dt * _TICKS_PER_S))
-        self._solver.it.endTime = (self._ticks + ticks) / _TICKS_PER_S
+        t_end = (self._ticks + ticks) / _TICKS_PER_S
+        sd = self._sys.mbs.systemData
+        start = (
+            sd.GetODE2Coordinates(),
+            sd.GetODE2Coordinates_t(),
+            sd.GetDataCoordinates(),
+            sd.GetAECoordinates(),
+        )
+        if not self._solve_to(t_end):
+            t_fail = float(self._solver.it.currentTime)
+            reason = self._solver.GetErrorString()
+            for modified_newton, step_factor in ((True, 1.0), (False, 0.25)):
+                self._recoveries += 1
+                if self._solve_again(start, t_end, modified_newton, step_factor):
+                    break
+            else:
+                raise SimulationDiverged(
+                    f"robot {self.morphology.name!r}: Exudyn solver failed at t = "
+                    f"{t_fail:.4f} s ({reason}), also when the interval from "
+                    f"t = {self.time:.4f} s was solved again with a fresh solver and with full "
+                    "Newton at a quarter of the step; try SolverSettings with a smaller "
+                    "step_size or the 'default' contact preset",
+                    t_fail,
+                    "solver",
+                )
+        self._ticks += ticks
+        self._check(where="advance")
+
+    def _solve_to(self, t_end: float) -> bool:
+        """Continue the solver to ``t_end`` (s); False if Exudyn failed."""
+        self._solver.it.endTime = t_end
         if self._jacobian_reuse is not None:
             self._jacobian_reuse.interval_start = True
         ok = self._solver.SolveSteps(self._sys.mbs, self._sim)
         self._steps += max(0, int(self._solver.it.currentStepIndex) - 1)
-        if not ok:
-            t_fail = float(self._solver.it.currentTime)
-            raise SimulationDiverged(
-                f"robot {self.morphology.name!r}: Exudyn solver failed at t = {t_fail:.4f} s "
-                f"({self._solver.GetErrorString()}); try SolverSettings with a smaller "
-                "step_size or the 'default' contact preset",
-                t_fail,
-                "solver",
+        return bool(ok)
+
+    def _solve_again(
+        self, start: tuple, t_end: float, modified_newton: bool, step_factor: float
+    ) -> bool:
+        """Solve the current interval again from its ``start`` state with a fresh solver.
+
+        The solver is re-initialised at the interval start with ``modified_newton`` and the
+        maximum step scaled by ``step_factor``; after the interval it is re-initialised with
+        the run's settings (at most two extra initialisations, only after a failure).
+        """
+        mbs = self._sys.mbs
+        t0 = self.time
+        self._init_solver(start, t0, modified_newton, step_factor)
+        ok = self._solve_to(t_end)
+        if ok:
+            sd = mbs.systemData
+            now = (
+                sd.GetODE2Coordinates(),
+                sd.GetODE2Coordinates_t(),
+                sd.GetDataCoordinates(),
+                sd.GetAECoordinates(),
             )
-        self._ticks += ticks
-        self._check(where="advance")
+            self._init_solver(now, t_end, True, 1.0)
+        return ok
+
+    def _init_solver(
+        self, state: tuple, t0: float, modified_newton: bool, step_factor: float
+    ) -> None:
+        """Initialise the solver at time ``t0`` (s) from ``state`` (q, v, data, AE)."""
+        mbs = self._sys.mbs
+        sd = mbs.systemData
+        st = self.solver_statistics()
+        base = {
+            "newton_iterations": st["newton_iterations"],
+            "jacobians": st["jacobians"] + st["jacobians_reused"],
+            "discontinuous_iterations": st["discontinuous_iterations"],
+        }
+        q, v, data, ae = state
+        sd.SetODE2Coordinates(q, configuration=_CFG.Initial)
+        sd.SetODE2Coordinates_t(v, configuration=_CFG.Initial)
+        sd.SetDataCoordinates(data, configuration=_CFG.Initial)
+        sd.SetAECoordinates(ae, configuration=_CFG.Initial)
+        ti = self._sim.timeIntegration
+        sv = self.settings.solver
+        ti.newton.useModifiedNewton = modified_newton and sv.modified_newton
+        ti.startTime = t0
+        ti.endTime = t0 + sv.step_size * step_factor
+        self._solver.InitializeSolver(mbs, self._sim)
+        self._solver.it.endTime = t0
+        ti.newton.useModifiedNewton = sv.modified_newton
+        self._counts_base = base
+        if self._jacobian_reuse is not None:
+            self._jacobian_reuse.step_size = None
 
     def _check(self, where: str) -> None:
         """Raise :class:`SimulationDiverged` on NaN or a body faster than the limits.

@@ -277,15 +277,19 @@ def test_params_file_sets_the_gait(tmp_path, capsys):
     assert "gait has 2 modules but the robot has 4" in capsys.readouterr().err
 
 
-def test_readme_main_job_completes_and_crawls(tmp_path, capsys):
+@pytest.mark.parametrize("extra", [[], ["--cof", "0.9"]], ids=["defaults", "cof0.9"])
+def test_readme_main_job_completes_and_crawls(tmp_path, extra):
     """The README's first command at its built-in defaults (20 s): no solver failure, a crawl.
 
     Short runs cannot catch a solver setting that fails late (a Jacobian-reuse default once
-    failed this job at 12.55 s while every 3 s validation gait passed).
+    failed this job at 12.55 s while every 3 s validation gait passed; at COF 0.9 Exudyn failed
+    at 16.456 s until ``RobotSim.advance`` learnt to solve a failed interval again).
     """
     out = tmp_path / "main"
-    assert main(["ybot", "--delay", "50ms", "--out", str(out), "--quiet", "--no-plot"]) == 0
+    args = ["ybot", "--delay", "50ms", *extra, "--out", str(out), "--quiet", "--no-plot"]
+    assert main(args) == 0
     res = json.loads((out / "summary.json").read_text())["results"]
+    assert res["plant_solver"]["steps"] >= 10_000  # 20 s at the 2 ms maximum step, at least
     assert res["upright_at_end"]
     assert 0.3 < res["distance_m"] < 1.0  # 55 cm measured with the validated defaults
     assert res["phase_lag"]["max_abs_error_rad"] < 0.6
