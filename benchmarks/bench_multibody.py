@@ -12,6 +12,10 @@ Prints ``BENCH <name> <value>`` lines:
   |d_default - d_ref| / |d_ref| (xy crawl displacement; reference 0.5 ms, tol 1e-4)
 * ``ybot_sweep_rtf``, ``ybot_sweep_distance_error_vs_reference_pct``   the softer preset, its
   error measured against the same (validated-contact) reference
+* ``<robot>_rtf_ceiling_no_contact``   the engine's floor cost made visible: the same body and
+  solver settings with no contact, no gravity and zero set-points (one Newton iteration per
+  2 ms step, no Jacobian after the first), driven the same way; no gait on this body can run
+  faster at these settings in this Exudyn build
 
 Usage: ``python benchmarks/bench_multibody.py [--quick]`` (quick: 3 s gaits, < 1 min).
 """
@@ -30,6 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _multibody_mujoco import run_mujoco_gait  # noqa: E402
 
 from multibody import (  # noqa: E402
+    ContactSettings,
     SimSettings,
     build_robot,
     load_morphology,
@@ -80,6 +85,27 @@ def report_error(label: str, name: str, fast: list, ref: list) -> float:
     return max(errs)
 
 
+def rtf_ceiling(name: str, duration: float, repeats: int) -> float:
+    """Best-of-``repeats`` real-time factor of ``name`` at rest without contact or gravity.
+
+    The default solver settings, set-points (zero) every 10 ms as in :func:`rtf`: what is left
+    is the cost of the bodies, joints and servos themselves and of the stepping loop.
+    """
+    settings = SimSettings(gravity=0.0, contact=ContactSettings(corners="none"))
+    sim = build_robot(load_morphology(name), settings)
+    zeros = np.zeros(sim.n_joints)
+    n = int(round(duration / 0.01))
+    best = 0.0
+    for _ in range(repeats):
+        sim.reset()
+        w0 = time.perf_counter()
+        for _ in range(n):
+            sim.set_targets(zeros)
+            sim.advance(0.01)
+        best = max(best, duration / (time.perf_counter() - w0))
+    return best
+
+
 def machine_speed() -> float:
     """CPU seconds of a fixed 10-million-iteration Python loop (a machine-load yardstick)."""
     t0 = time.process_time()
@@ -118,6 +144,8 @@ def main() -> None:
         err = report_error("default", name, displacements(name, default, dur), ref[name])
         print(f"BENCH {name}_distance_error_vs_reference_pct {err:.2f}", flush=True)
     # the softer "sweep" preset, against the validated reference (what optimisation winners face)
+    for name in ("minibot", "ybot", "lizard"):
+        print(f"BENCH {name}_rtf_ceiling_no_contact {rtf_ceiling(name, dur, rep):.2f}", flush=True)
     sweep = SimSettings(contact="sweep")
     print(f"BENCH ybot_sweep_rtf {rtf('ybot', sweep, dur, rep):.2f}")
     err = report_error("sweep", "ybot", displacements("ybot", sweep, dur), ref["ybot"])

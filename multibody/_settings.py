@@ -90,10 +90,10 @@ class SolverSettings:
         Keep the modified-Newton Jacobian from one :meth:`RobotSim.advance` to the next (Exudyn
         recomputes it at the start of every ``SolveSteps`` call, ~0.5 ms for the Y-bot, i.e.
         once per 10 ms set-point interval); it is still updated whenever the step size changed,
-        an item requests it (contact state switch) or Newton contracts too slowly. Off by
-        default: with it, the 20 s default Y-bot run of ``python -m cosim.run`` failed at
-        12.55 s (step size reduced to the minimum, Newton not converging), although the
-        3 s validation gaits passed; opt in for speed (~10-35 %) after checking your runs.
+        an item requests it (contact state switch) or Newton contracts too slowly. +10-35 %
+        speed; the validation gaits and the 100 s crawls pass with it. (It once made the 20 s
+        default Y-bot run fail at 12.55 s; :meth:`RobotSim.advance` now solves such a failed
+        interval again with a fresh solver.)
     """
 
     step_size: float = 2.0e-3
@@ -107,7 +107,7 @@ class SolverSettings:
     use_recommended_step: bool = True
     min_step: float = 1.0e-7
     dense: bool = True
-    reuse_jacobian: bool = False
+    reuse_jacobian: bool = True
 
 
 @dataclass(frozen=True)
