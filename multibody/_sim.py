@@ -305,13 +305,7 @@ class RobotSim:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
         ticks = int(round(dt * _TICKS_PER_S))
         t_end = (self._ticks + ticks) / _TICKS_PER_S
-        sd = self._sys.mbs.systemData
-        start = (
-            sd.GetODE2Coordinates(),
-            sd.GetODE2Coordinates_t(),
-            sd.GetDataCoordinates(),
-            sd.GetAECoordinates(),
-        )
+        start = self._state()
         if not self._solve_to(t_end):
             t_fail = float(self._solver.it.currentTime)
             reason = self._solver.GetErrorString()
@@ -350,20 +344,22 @@ class RobotSim:
         maximum step scaled by ``step_factor``; after the interval it is re-initialised with
         the run's settings (at most two extra initialisations, only after a failure).
         """
-        mbs = self._sys.mbs
         t0 = self.time
         self._init_solver(start, t0, modified_newton, step_factor)
         ok = self._solve_to(t_end)
         if ok:
-            sd = mbs.systemData
-            now = (
-                sd.GetODE2Coordinates(),
-                sd.GetODE2Coordinates_t(),
-                sd.GetDataCoordinates(),
-                sd.GetAECoordinates(),
-            )
-            self._init_solver(now, t_end, True, 1.0)
+            self._init_solver(self._state(), t_end, True, 1.0)
         return ok
+
+    def _state(self) -> tuple:
+        """Current (ODE2, ODE2_t, data, AE) coordinates, as Exudyn returns them."""
+        sd = self._sys.mbs.systemData
+        return (
+            sd.GetODE2Coordinates(),
+            sd.GetODE2Coordinates_t(),
+            sd.GetDataCoordinates(),
+            sd.GetAECoordinates(),
+        )
 
     def _init_solver(
         self, state: tuple, t0: float, modified_newton: bool, step_factor: float
