@@ -148,8 +148,8 @@ def format_summary(summary: dict) -> str:
     if ps:
         lines.append(
             f"plant solver: {ps['steps']} steps, {ps['newton_iterations']} Newton iterations, "
-            f"{ps['jacobians']} Jacobians, {ps['recoveries']} failed "
-            f"interval{'' if ps['recoveries'] == 1 else 's'} solved again"
+            f"{ps['jacobians']} Jacobians, {ps['recoveries']} re-solve"
+            f"{'' if ps['recoveries'] == 1 else 's'} of a failed interval"
         )
     if summary.get("files"):
         lines.append(f"output: {summary['files']['summary'].rsplit('/', 1)[0]}")

@@ -141,8 +141,8 @@ class RobotSim:
             ``steps`` (accepted time steps), ``newton_iterations``, ``jacobians`` (computed),
             ``jacobians_reused`` (kept across :meth:`advance` calls),
             ``discontinuous_iterations`` (contact/friction state iterations) and
-            ``recoveries`` (intervals solved again after an Exudyn failure, see
-            :meth:`advance`).
+            ``recoveries`` (re-solves of intervals in which Exudyn failed, one or two per
+            failed interval, see :meth:`advance`).
         """
         it = self._solver.it
         raw = {
@@ -385,6 +385,8 @@ class RobotSim:
         ti.endTime = t0 + sv.step_size * step_factor
         self._solver.InitializeSolver(mbs, self._sim)
         self._solver.it.endTime = t0
+        # Exudyn copies the Newton settings at initialisation (measured: flipping the flag
+        # afterwards changes nothing), so the run's setting is restored here already
         ti.newton.useModifiedNewton = sv.modified_newton
         self._counts_base = base
         if self._jacobian_reuse is not None:

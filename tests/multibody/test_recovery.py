@@ -34,6 +34,7 @@ class _FailingSolver:
         self._solver = solver
         self.fail_at = set(fail_at)
         self.calls = 0
+        self.work = []  # (Newton iterations, Jacobian requests) of each call
 
     def __getattr__(self, name):
         return getattr(self._solver, name)
@@ -41,14 +42,18 @@ class _FailingSolver:
     def SolveSteps(self, mbs, settings):  # noqa: N802 (Exudyn's name)
         k = self.calls
         self.calls += 1
+        it = self._solver.it
+        n0, j0 = it.newtonStepsCount, it.newtonJacobiCount
         if k in self.fail_at:
-            it = self._solver.it
             t_end = it.endTime
             it.endTime = 0.5 * (it.currentTime + t_end)
             self._solver.SolveSteps(mbs, settings)
             it.endTime = t_end
-            return False
-        return self._solver.SolveSteps(mbs, settings)
+            ok = False
+        else:
+            ok = self._solver.SolveSteps(mbs, settings)
+        self.work.append((it.newtonStepsCount - n0, it.newtonJacobiCount - j0))
+        return ok
 
 
 GAIT = SineGait((0.7, 0.7), (0.0, 2.0), 1.0)
@@ -85,6 +90,12 @@ def test_second_retry_uses_full_newton_then_gives_up_with_a_clear_error():
     sim, solver, _ = _crawl(fail_at={50, 51})  # the first retry fails too
     assert sim.solver_statistics()["recoveries"] == 2
     assert sim.time == pytest.approx(2.0, abs=1e-12)
+    # call 52 is the second retry: full Newton, a Jacobian at every iteration; the interval
+    # after it is back on modified Newton
+    iterations, jacobians = solver.work[52]
+    assert iterations >= 4 and jacobians >= iterations
+    iterations, jacobians = solver.work[53]
+    assert jacobians < iterations
     sim = build_robot(load_morphology("minibot"), SimSettings())
     sim._solver = _FailingSolver(sim._solver, {10, 11, 12})
     with pytest.raises(SimulationDiverged, match="solved again with a fresh solver") as err:
