@@ -21,10 +21,14 @@ Prints one line, ``board on <device or URL>``, then serves. Open the device with
 """
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the simulated board."""
-    parser = argparse.ArgumentParser(prog="python -m hardware.board", description=USAGE)
-    parser.add_argument("--addresses", default="0,1,2,3,4,5", help="comma-separated addresses")
+def build_parser(
+    prog: str = "python -m hardware.board",
+    description: str = USAGE,
+    default_addresses: str | None = "0,1,2,3,4,5",
+) -> argparse.ArgumentParser:
+    """The argument parser of a simulated board (also used by ``python -m cosim.board``)."""
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("--addresses", default=default_addresses, help="comma-separated addresses")
     parser.add_argument(
         "--socket",
         type=int,
@@ -43,7 +47,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (2 on bad arguments)."""
-    args = build_parser().parse_args(argv)
+    return serve(build_parser().parse_args(argv))
+
+
+def serve(args: argparse.Namespace, make_plant=None) -> int:
+    """Serve a board configured by parsed ``args`` until interrupted or ``--duration`` ends.
+
+    ``make_plant(addresses)``, if given, returns the ``ServoPlant`` that replaces the board's
+    own servo models (e.g. a multibody robot; its ``HardwareError`` is reported like a bad
+    argument). Returns the exit status (2 on bad arguments).
+    """
     from hardware.board import SimulatedBoard
 
     try:
@@ -62,7 +75,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         calibration = Calibration.load(args.calibration) if args.calibration else None
         channel = PtyChannel() if args.socket is None else SocketServerChannel(port=args.socket)
-        board = SimulatedBoard(channel, config, calibration=calibration)
+        plant = None if make_plant is None else make_plant(addresses)
+        board = SimulatedBoard(channel, config, calibration=calibration, plant=plant)
     except (HardwareError, IdentificationError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
