@@ -6,6 +6,7 @@ __all__ = [
     "ComponentContractError",
     "CosimError",
     "DurationError",
+    "EvolutionError",
     "FmuError",
     "GraphValidationError",
     "LinkSettingsError",
@@ -52,3 +53,7 @@ class FmuError(CosimError):
 
 class ScenarioError(CosimError, ValueError):
     """A scenario file is malformed; the message names the file, key and accepted values."""
+
+
+class EvolutionError(CosimError, ValueError):
+    """Bad evolution settings or gene space, or a checkpoint that does not match the run."""
