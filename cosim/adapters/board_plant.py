@@ -108,6 +108,14 @@ class RobotServoPlant:
         """Hinge angle of the joint at ``address`` (board deg)."""
         return float(self._angles_deg[self._index[address]])
 
+    def reset(self) -> None:
+        """Put the robot back at the start, at rest, zero targets (the operator moving it)."""
+        with self.lock:
+            self.sim.reset()
+            self._targets = np.zeros(self.sim.n_joints)
+            self._backlog = 0.0
+            self._angles_deg = self._read_angles()
+
     def floor_pose(self) -> FloorPose:
         """Marker position on the floor (m) and heading (rad) of the robot."""
         with self.lock:

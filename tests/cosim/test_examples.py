@@ -34,3 +34,26 @@ def test_fig9_short(tmp_path, load_example):
     assert np.all(np.abs(lags - 2 * np.pi / 5) < 0.6) and np.ptp(lags) > 0.05
     for f in ("fig9_delay.png", "fig9_delay.csv", "fig9_delay.json"):
         assert (tmp_path / f).stat().st_size > 100
+
+
+def test_evolution_ybot_short_and_resume(tmp_path, load_example):
+    ex = load_example("50_evolution_ybot_sine.py")
+    s = ex.run(tmp_path, short=True)
+    assert s["evaluations"] == 4 + 3  # the elite keeps its fitness
+    assert len(s["best_genome"]) == 13 and s["best_distance_m"] > 0.005
+    best = [h["best_fitness"] for h in s["history"]]
+    assert best[1] >= best[0]
+    for f in ("evolution.png", "evolution_history.csv", "evolution.json"):
+        assert (tmp_path / f).stat().st_size > 100
+    again = ex.run(tmp_path, short=True)  # the finished checkpoint: nothing is re-evaluated
+    assert again["history"] == s["history"]
+
+
+def test_embodied_evolution_over_the_serial_board_short(tmp_path, load_example):
+    s = load_example("51_embodied_evolution_board.py").run(tmp_path, short=True)
+    assert s["evaluations_this_run"] == 3 + 2 and s["board_errors"] == 0
+    assert s["marker_lost"] == 0
+    assert max(s["distances_m"]) > 0.005  # the camera saw the robot crawl
+    assert s["best_fitness"] == pytest.approx(max(s["distances_m"]) / s["d_max_m"])
+    for f in ("embodied.png", "embodied_history.csv", "embodied.json", "embodied_checkpoint.json"):
+        assert (tmp_path / f).stat().st_size > 100

@@ -1,0 +1,79 @@
+"""Thesis 5.3.1: evolving the Y-bot's sinusoidal gait (13 parameters) in simulation.
+
+GA/ES hybrid of :mod:`cosim.evolution` (elites, mutated elite copies, roulette-wheel parents,
+intermediate recombination with alpha = 1, mutation rate 1/13); fitness = distance from start
+to end of a 10 s crawl at the validated default settings (0 if the robot flips). The thesis
+used a population of 50; this example runs 20 x 10 generations (about 12 min here) and
+checkpoints after every evaluation: run it again with the same ``--out`` to resume.
+
+Writes evolution_history.csv (best and mean per generation), evolution.png, evolution.json
+(best genome by gene name, its speed against the thesis's 6.23 cm/s for the hand-tuned
+sinusoidal Y-bot, Table 3.11) and evolution_checkpoint.json into the output folder.
+
+Run: python examples/50_evolution_ybot_sine.py [--short] [--out DIR]
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from _common import cli, save_csv, save_figure, save_json
+
+from cosim.evolution import EvolutionSettings, evolve, genome_to_sine_gait, sine_gait_space
+from multibody import build_robot, load_morphology, run_gait
+
+THESIS_YBOT_SINE_CM_S = 6.23  # thesis Table 3.11
+
+
+def run(out_dir: str | Path, short: bool = False) -> dict:
+    """Evolve (or resume), write CSV/PNG/JSON into ``out_dir``; return the JSON summary."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    duration = 2.0 if short else 10.0
+    settings = (
+        EvolutionSettings(population=4, elites=1, generations=2, seed=0)
+        if short
+        else EvolutionSettings(population=20, elites=2, generations=10, seed=0)
+    )
+    sim = build_robot(load_morphology("ybot"))
+    space = sine_gait_space(sim.joint_names)
+
+    def fitness(genome) -> float:
+        r = run_gait(sim, genome_to_sine_gait(genome, sim.n_joints), duration)
+        return r.distance if r.upright else 0.0
+
+    res = evolve(
+        fitness, space, settings, checkpoint=out / "evolution_checkpoint.json", progress=not short
+    )
+    rows = [(h["generation"], h["best_fitness"], h["mean_fitness"]) for h in res.history]
+    save_csv(out / "evolution_history.csv", ["generation", "best_m", "mean_m"], rows)
+
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    gens = [r[0] for r in rows]
+    ax.plot(gens, [100 * r[1] / duration for r in rows], "o-", label="best")
+    ax.plot(gens, [100 * r[2] / duration for r in rows], "s--", label="mean")
+    ax.axhline(THESIS_YBOT_SINE_CM_S, color="grey", lw=0.8, label="thesis, hand-tuned sine")
+    ax.set(xlabel="generation", ylabel="speed (cm/s)", title="Y-bot sinusoidal gait, evolved")
+    ax.legend()
+    save_figure(fig, out / "evolution.png")
+    summary = {
+        "short": short,
+        "settings": settings.__dict__,
+        "evaluation_s": duration,
+        "evaluations": res.evaluations,
+        "best_distance_m": res.best_fitness,
+        "best_speed_cm_s": 100 * res.best_fitness / duration,
+        "thesis_hand_tuned_sine_cm_s": THESIS_YBOT_SINE_CM_S,
+        "best_genome": dict(zip(space.names, res.best_genome.tolist(), strict=True)),
+        "history": [
+            {k: h[k] for k in ("generation", "best_fitness", "mean_fitness")} for h in res.history
+        ],
+    }
+    save_json(out / "evolution.json", summary)
+    return summary
+
+
+if __name__ == "__main__":
+    cli(run, __doc__.splitlines()[0])
