@@ -15,6 +15,7 @@ from multibody._settings import SimSettings
 from multibody.errors import SettingsError, SimulationDiverged
 
 _TICKS_PER_S = 1_000_000_000  # simulated time is an integer number of nanoseconds
+_FALL_THROUGH_M = 0.01  # a body frame this far below the ground has fallen through it (m)
 _OV = exu.OutputVariableType
 _CFG = exu.ConfigurationType
 
@@ -104,6 +105,11 @@ class RobotSim:
         self._sq_limits = np.repeat(
             [self.settings.max_speed**2, (0.5 * self.settings.max_angular_speed) ** 2], n_b
         )
+        # falling through the ground: a body frame (inside its blocks) this far below it
+        self._z_idx = np.array([i + 2 for i in self._node_slices])
+        self._z_ref = self._ref_coords[self._z_idx]
+        no_ground = self.settings.contact_settings.corners == "none"
+        self._z_floor = -np.inf if no_ground else -_FALL_THROUGH_M
         self.reset()
 
     # ------------------------------------------------------------------ properties
@@ -393,21 +399,38 @@ class RobotSim:
             self._jacobian_reuse.step_size = None
 
     def _check(self, where: str) -> None:
-        """Raise :class:`SimulationDiverged` on NaN or a body faster than the limits.
+        """Raise :class:`SimulationDiverged` on NaN, speeding, or falling through the ground.
 
         Vectorised over the bodies (this runs after every macro step): each body node holds
         3 position and 4 Euler-parameter coordinates; for unit Euler parameters e,
-        |omega| = 2 |de/dt|.
+        |omega| = 2 |de/dt|. A body frame more than 1 cm below the ground means a face
+        without contact spheres reached it (with ``corners="bottom"``, e.g. a robot that
+        rolled over): that is reported instead of sliding on under the floor.
         """
         sd = self._sys.mbs.systemData
         v_all = np.asarray(sd.GetODE2Coordinates_t())
         q_all = np.asarray(sd.GetODE2Coordinates())
+        z = q_all[self._z_idx] + self._z_ref
         # fast path: squared speed and (|omega|/2)^2 of every body in one product, against the
         # squared limits; a NaN or inf fails a comparison and falls through to the detailed check
-        if ((v_all * v_all) @ self._sq_select <= self._sq_limits).all() and math.isfinite(
-            q_all.sum()
+        if (
+            ((v_all * v_all) @ self._sq_select <= self._sq_limits).all()
+            and math.isfinite(q_all.sum())
+            and z.min() >= self._z_floor
         ):
             return
+        if math.isfinite(q_all.sum()) and z.min() < self._z_floor:
+            bi = int(np.argmin(z))
+            body = self._sys.body_names[bi]
+            raise SimulationDiverged(
+                f"robot {self.morphology.name!r} fell through the ground in {where} at t = "
+                f"{self.time:.4f} s: body {body!r} is {-z[bi] * 1000:.0f} mm below it; it "
+                "touched the ground with a face that has no contact spheres (ContactSettings "
+                "corners='bottom'); use ContactSettings(corners='all') for motions that roll "
+                "or tip the modules this far",
+                self.time,
+                body,
+            )
         v, q = v_all[self._node_idx], q_all[self._node_idx]
         finite = np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(v), axis=1)
         speed = np.where(finite, np.linalg.norm(v[:, :3], axis=1), np.inf)

@@ -5,7 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from multibody import SimSettings, build_robot, parse_morphology
+from multibody import (
+    ContactSettings,
+    SimSettings,
+    SimulationDiverged,
+    SineGait,
+    build_robot,
+    load_morphology,
+    parse_morphology,
+    run_gait,
+)
 
 ONE = {"name": "one", "parts": [{"name": "m", "type": "y1"}]}
 
@@ -37,3 +46,20 @@ def test_dropped_module_comes_to_rest_without_drift(contact):
     # ground reaction carries the weight
     assert s.contact_forces[:, 2].sum() == pytest.approx(0.055 * 9.81, rel=0.02)
     assert s.upright
+
+
+def test_falling_through_the_ground_is_reported_not_simulated_on():
+    """A body that reaches the ground with a face without contact spheres is caught.
+
+    The YaMoR snake at 1.5 rad amplitude tips its modules onto their sides; with contact
+    spheres on the bottom corners only, one sank 1 cm into the ground at 1.29 s (and slid on
+    under it, unreported, before the check existed); with every corner it stays on top.
+    """
+    morph = load_morphology("yamor_snake")
+    gait = SineGait(tuple([1.5] * 5), tuple(0.81 * np.arange(5)), 0.5)
+    sim = build_robot(morph, SimSettings(contact=ContactSettings(corners="bottom")))
+    with pytest.raises(SimulationDiverged, match="fell through the ground .*corners='all'") as e:
+        run_gait(sim, gait, 2.0, ramp=0.0)
+    assert e.value.body in sim.body_names and 0.5 < e.value.time < 2.0
+    sim = build_robot(morph, SimSettings(contact=ContactSettings(corners="all")))
+    run_gait(sim, gait, 2.0, ramp=0.0)  # no error
