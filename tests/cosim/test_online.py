@@ -1,0 +1,91 @@
+"""Online optimisation while moving (paper 4.2/5.2): the robot, Powell's search, the log."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from cosim.errors import EvolutionError
+from cosim.online import OnlineRobot, SnakeParameters, grid_search, powell_online
+
+PEAK = np.array([0.45, 1.2])
+
+
+class Bowl:
+    """A stand-in with the robot's interface and an analytic speed: peak 0.03 m/s at PEAK."""
+
+    def __init__(self):
+        self.space = SnakeParameters()
+        self.upload_s, self.settle_s, self.window_s = 8.0, 7.0, 8.0
+        self.time = 0.0
+        self.calls = 0
+
+    def evaluate(self, x):
+        self.calls += 1
+        self.time += 23.0
+        d = (np.asarray(x) - PEAK) / np.array([0.3, 1.0])
+        return float(0.03 * np.exp(-d @ d))
+
+
+def test_powell_finds_the_peak_within_the_paper_tolerances():
+    res = powell_online(Bowl(), start=(0.3, math.pi / 2))
+    assert res.converged
+    # tol_Brent 0.05 on the [0, 1]-scaled parameters: 0.03 rad in R, 0.16 rad in varphi
+    assert abs(res.best[0] - PEAK[0]) < 0.03 and abs(res.best[1] - PEAK[1]) < 0.16
+    assert res.best_speed > 0.98 * 0.03
+    assert 5 <= len(res.evaluations) < 80
+    assert all(0.0 <= e["amplitude"] <= 0.6 and 0.0 <= e["lag"] <= math.pi for e in res.evaluations)
+
+
+def test_grid_search_visits_the_nine_by_nine_grid_in_order():
+    bowl = Bowl()
+    res = grid_search(bowl, n=9)
+    assert len(res.evaluations) == 81 and bowl.calls == 81
+    first = res.evaluations[:2]
+    assert (first[0]["amplitude"], first[0]["lag"]) == (0.0, 0.0)
+    assert first[1]["lag"] == pytest.approx(math.pi / 8)
+    assert res.best == pytest.approx([0.45, 1.1781], abs=1e-3)  # the grid point nearest PEAK
+    with pytest.raises(EvolutionError, match="n >= 2"):
+        grid_search(bowl, n=1)
+
+
+def test_a_stopped_search_replays_its_log_and_goes_on(tmp_path):
+    log = tmp_path / "powell.json"
+    whole = powell_online(Bowl(), log=None)
+    seen = []
+
+    def stop_after_5(entry):
+        seen.append(entry)
+        if len(seen) == 5:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        powell_online(Bowl(), log=log, progress=stop_after_5)
+    assert len(json.loads(log.read_text())["evaluations"]) == 5  # written after each one
+    bowl = Bowl()
+    res = powell_online(bowl, log=log)
+    assert [e["replayed"] for e in res.evaluations[:6]] == [True] * 5 + [False]
+    assert bowl.calls == len(res.evaluations) - 5  # the logged ones were not run again
+    # the analytic stand-in is deterministic, so the resumed search ends where the whole one did
+    np.testing.assert_allclose(res.best, whole.best)
+    with pytest.raises(EvolutionError, match="not by this 'powell' run"):
+        powell_online(Bowl(), start=(0.1, 0.1), log=log)
+
+
+def test_the_snake_keeps_moving_across_parameter_changes():
+    robot = OnlineRobot(upload_s=1.0, settle_s=2.0, window_s=2.0)
+    assert robot.sim.n_joints == 5
+    fast = robot.evaluate(np.array([0.59, 0.81]))
+    t1, pos1 = robot.time, robot.marker_xy()
+    still = robot.evaluate(np.array([0.0, 0.81]))
+    assert robot.time == pytest.approx(t1 + 5.0)  # never reset: time runs on
+    assert robot.sim.time == pytest.approx(robot.time)
+    assert fast > 0.01  # the paper's optimum crawls (1.77 cm/s measured in this short run)
+    assert still < 0.05 * fast  # R = 0: the body comes to rest (the CPG decays smoothly)
+    # during the second upload the old gait still ran: the robot moved on before it stopped
+    assert 0.005 < np.linalg.norm(robot.marker_xy() - pos1) < 0.05
+    with pytest.raises(EvolutionError, match="window_s, dt > 0"):
+        OnlineRobot(window_s=0.0)
