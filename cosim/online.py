@@ -88,7 +88,10 @@ class OnlineRobot:
         Body settings; default the validated defaults with contact spheres on every block
         corner (``corners="all"``): the snake's modules tip far enough onto their sides for
         those corners to touch (a 4 s snake crawl differed by 30 % with bottom corners only),
-        at about half the speed.
+        at about half the speed. The divergence limits are tightened to 2 m/s and 60 rad/s
+        (a crawling module moves below 1 m/s and 15 rad/s): in a 1,400 s online run a
+        numerical glitch flung the snake 5.7 m in one 8 s window without reaching the default
+        20 m/s; with tight limits such an interval is caught and solved again.
     """
 
     def __init__(
@@ -112,7 +115,9 @@ class OnlineRobot:
             morphology = load_morphology(morphology)
         self.space = space or SnakeParameters()
         if settings is None:
-            settings = SimSettings(contact=ContactSettings(corners="all"))
+            settings = SimSettings(
+                contact=ContactSettings(corners="all"), max_speed=2.0, max_angular_speed=60.0
+            )
         self.sim = build_robot(morphology, settings)
         n = self.sim.n_joints
         self.net = CpgNetwork(chain(n, self.space.weight, 0.0))

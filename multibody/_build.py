@@ -89,8 +89,10 @@ def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.n
     """Contact-sphere centres (part frame) of block ``b``.
 
     ``"bottom"``: the vertices on the block's face nearest the ground at zero joint angles,
-    without those on a module's hinge plane (the two halves' inner corners coincide there and
-    only add contact events); ``"all"``: every vertex.
+    without those on a module's hinge plane (the default; see ``docs/multibody.md``, "Which
+    corners": this changes crawls against every corner by up to 45 %); ``"bottom_hinge"``: the
+    same face's vertices including the hinge-plane ones (the same crawls as every corner on the
+    12 validation gaits); ``"all"``: every vertex.
     """
     pts = _contact_points(b, cs.sphere_radius, cs.corners)
     if cs.corners == "none":
@@ -98,15 +100,14 @@ def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.n
     if cs.corners == "all":
         return pts
     world_z = (pts @ pose[:3, :3].T + pose[:3, 3])[:, 2]
-    pts = pts[world_z < world_z.min() + 1e-6]
-    if pt.active:
+    on_bottom = world_z < world_z.min() + 1e-6
+    pts = pts[on_bottom]
+    if pt.active and cs.corners == "bottom":
         axis = np.asarray(pt.hinge_axis)
-        raw = b.vertices()[world_z < world_z.min() + 1e-6]
-        rel = raw - np.asarray(pt.hinge_origin)
+        rel = b.vertices()[on_bottom] - np.asarray(pt.hinge_origin)
         rel_perp = rel - np.outer(rel @ axis, axis)
         # drop corners on the hinge plane (x = hinge x in the module frame)
-        keep = np.abs(rel_perp[:, 0]) > 1e-9
-        pts = pts[keep]
+        pts = pts[np.abs(rel_perp[:, 0]) > 1e-9]
     return pts
 
 

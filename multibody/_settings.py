@@ -31,9 +31,11 @@ class ContactSettings:
     restitution : float
         Coefficient of restitution used by impact models 1 and 2.
     corners : str
-        ``"bottom"``: the corners of each block that face the ground at zero joint angles,
-        without a module's inner corners on its hinge plane (enough for crawling); ``"all"``:
-        every block vertex (robots that roll or flip); ``"none"``: no ground contact (rigs).
+        ``"bottom"`` (default): the corners of each block that face the ground at zero joint
+        angles, without a module's inner corners on its hinge plane; ``"bottom_hinge"``: with
+        them (on the 12 validation gaits the same crawl as every corner, while ``"bottom"``
+        differs by up to 45 %: see docs/multibody.md, "Which corners"); ``"all"``: every block
+        vertex (robots that roll or flip); ``"none"``: no ground contact (rigs).
     """
 
     stiffness: float = 1.0e4
@@ -148,9 +150,9 @@ class SimSettings:
                 f"SimSettings.contact: unknown preset {self.contact!r}; "
                 f"use one of {sorted(CONTACT_PRESETS)} or a ContactSettings"
             )
-        if self.contact_settings.corners not in {"bottom", "all", "none"}:
+        if self.contact_settings.corners not in {"bottom", "bottom_hinge", "all", "none"}:
             raise SettingsError(
-                f"ContactSettings.corners must be 'bottom', 'all' or 'none', "
+                f"ContactSettings.corners must be 'bottom', 'bottom_hinge', 'all' or 'none', "
                 f"got {self.contact_settings.corners!r}"
             )
         if not self.solver.step_size > 0:

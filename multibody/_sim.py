@@ -296,30 +296,38 @@ class RobotSim:
 
         If Exudyn fails within the interval (its step size shrinks to the minimum without
         Newton converging, which happens rarely on stick/slip and servo-saturation kinks, from
-        the solver's internal history rather than from the physics), the interval is solved
-        again from its start state with a freshly initialised solver: first with the same
-        settings, then with full Newton at a quarter of the step size. Both are the validated
-        model; each retry is counted in :meth:`solver_statistics` (``recoveries``).
+        the solver's internal history rather than from the physics), or the interval ends
+        diverged (NaN, a body faster than the limits: a numerical blow-up, seen once after
+        657 s of an online snake run), the interval is solved again from its start state with
+        a freshly initialised solver: first with the same settings, then with full Newton at a
+        quarter of the step size. Both are the validated model; each retry is counted in
+        :meth:`solver_statistics` (``recoveries``).
 
         Raises
         ------
         SimulationDiverged
-            Solver failure that the retries did not resolve, NaN, or a body faster than the
-            settings' limits.
+            A solver failure or divergence that the retries did not resolve (a body that fell
+            through the ground included).
         """
         if not dt > 0.0:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
         ticks = int(round(dt * _TICKS_PER_S))
         t_end = (self._ticks + ticks) / _TICKS_PER_S
         start = self._state()
-        if not self._solve_to(t_end):
+        ok = self._solve_to(t_end)
+        diverged = self._divergence("advance", t_end) if ok else None
+        if not ok or diverged is not None:
             t_fail = float(self._solver.it.currentTime)
-            reason = self._solver.GetErrorString()
+            reason = self._solver.GetErrorString() if not ok else str(diverged)
             for modified_newton, step_factor in ((True, 1.0), (False, 0.25)):
                 self._recoveries += 1
                 if self._solve_again(start, t_end, modified_newton, step_factor):
-                    break
+                    diverged = self._divergence("advance", t_end)
+                    if diverged is None:
+                        break
             else:
+                if diverged is not None:
+                    raise diverged
                 raise SimulationDiverged(
                     f"robot {self.morphology.name!r}: Exudyn solver failed at t = "
                     f"{t_fail:.4f} s ({reason}), also when the interval from "
@@ -330,7 +338,6 @@ class RobotSim:
                     "solver",
                 )
         self._ticks += ticks
-        self._check(where="advance")
 
     def _solve_to(self, t_end: float) -> bool:
         """Continue the solver to ``t_end`` (s); False if Exudyn failed."""
@@ -399,7 +406,13 @@ class RobotSim:
             self._jacobian_reuse.step_size = None
 
     def _check(self, where: str) -> None:
-        """Raise :class:`SimulationDiverged` on NaN, speeding, or falling through the ground.
+        """Raise :class:`SimulationDiverged` if :meth:`_divergence` finds a problem."""
+        err = self._divergence(where)
+        if err is not None:
+            raise err
+
+    def _divergence(self, where: str, t: float | None = None) -> SimulationDiverged | None:
+        """The :class:`SimulationDiverged` for NaN, speeding or falling through the ground.
 
         Vectorised over the bodies (this runs after every macro step): each body node holds
         3 position and 4 Euler-parameter coordinates; for unit Euler parameters e,
@@ -407,6 +420,7 @@ class RobotSim:
         without contact spheres reached it (with ``corners="bottom"``, e.g. a robot that
         rolled over): that is reported instead of sliding on under the floor.
         """
+        t = self.time if t is None else t
         sd = self._sys.mbs.systemData
         v_all = np.asarray(sd.GetODE2Coordinates_t())
         q_all = np.asarray(sd.GetODE2Coordinates())
@@ -418,17 +432,17 @@ class RobotSim:
             and math.isfinite(q_all.sum())
             and z.min() >= self._z_floor
         ):
-            return
+            return None
         if math.isfinite(q_all.sum()) and z.min() < self._z_floor:
             bi = int(np.argmin(z))
             body = self._sys.body_names[bi]
-            raise SimulationDiverged(
+            return SimulationDiverged(
                 f"robot {self.morphology.name!r} fell through the ground in {where} at t = "
-                f"{self.time:.4f} s: body {body!r} is {-z[bi] * 1000:.0f} mm below it; it "
+                f"{t:.4f} s: body {body!r} is {-z[bi] * 1000:.0f} mm below it; it "
                 "touched the ground with a face that has no contact spheres (ContactSettings "
                 "corners='bottom'); use ContactSettings(corners='all') for motions that roll "
                 "or tip the modules this far",
-                self.time,
+                t,
                 body,
             )
         v, q = v_all[self._node_idx], q_all[self._node_idx]
@@ -437,17 +451,17 @@ class RobotSim:
         spin = np.where(finite, 2.0 * np.linalg.norm(v[:, 3:], axis=1), np.inf)
         bad = (speed > self.settings.max_speed) | (spin > self.settings.max_angular_speed)
         if not np.any(bad):
-            return
+            return None
         bi = int(np.argmax(bad))
         body = self._sys.body_names[bi]
         if speed[bi] > self.settings.max_speed:
             what = f"has speed {speed[bi]:.3g} m/s (limit {self.settings.max_speed} m/s)"
         else:
             what = f"spins at {spin[bi]:.3g} rad/s (limit {self.settings.max_angular_speed} rad/s)"
-        raise SimulationDiverged(
-            f"robot {self.morphology.name!r} diverged in {where} at t = {self.time:.4f} s: "
+        return SimulationDiverged(
+            f"robot {self.morphology.name!r} diverged in {where} at t = {t:.4f} s: "
             f"body {body!r} {what}",
-            self.time,
+            t,
             body,
         )
 

@@ -78,7 +78,9 @@ def test_a_gait_sent_over_serial_crawls_and_the_camera_measures_it():
     # the camera sees what the simulation did: two detections, each within about one 2.9 mm
     # pixel (3.0 mm difference measured)
     assert measured == pytest.approx(true, abs=0.006)
-    assert sim.time > 3.5  # most of the 4 s were simulated
+    # the plant follows the wall clock; on a loaded machine it may fall behind and drop time
+    assert sim.time + plant.dropped_s == pytest.approx(time.monotonic() - t0, abs=0.5)
+    assert sim.time > 2.0
     assert board.error_count == 0
 
 

@@ -18,7 +18,6 @@ from multibody import (
     SineGait,
     build_robot,
     load_morphology,
-    run_gait,
 )
 
 
@@ -30,9 +29,11 @@ class _FailingSolver:
     failure.
     """
 
-    def __init__(self, solver, fail_at):
+    def __init__(self, solver, fail_at, blow_up_at=(), mbs=None):
         self._solver = solver
         self.fail_at = set(fail_at)
+        self.blow_up_at = set(blow_up_at)  # calls that end with a body at 100 m/s
+        self.mbs = mbs
         self.calls = 0
         self.work = []  # (Newton iterations, Jacobian requests) of each call
 
@@ -52,6 +53,10 @@ class _FailingSolver:
             ok = False
         else:
             ok = self._solver.SolveSteps(mbs, settings)
+            if k in self.blow_up_at:  # a numerical blow-up: the state is left exploding
+                v = np.array(mbs.systemData.GetODE2Coordinates_t())
+                v[0] = 100.0
+                mbs.systemData.SetODE2Coordinates_t(v)
         self.work.append((it.newtonStepsCount - n0, it.newtonJacobiCount - j0))
         return ok
 
@@ -59,31 +64,49 @@ class _FailingSolver:
 GAIT = SineGait((0.7, 0.7), (0.0, 2.0), 1.0)
 
 
-def _crawl(fail_at=()):
+def _drive(sim, n=200, reinit_around=None):
+    """Drive ``n`` 10 ms set-point intervals; return the marker's xy displacement (m).
+
+    ``reinit_around=k`` re-initialises the solver from the current state before and after
+    interval ``k``: what a recovery does, without a failure.
+    """
+    p0 = sim.marker_pose()[1]
+    for i in range(n):
+        sim.set_targets(GAIT.targets(sim.time))
+        if i == reinit_around:
+            sim._init_solver(sim._state(), sim.time, True, 1.0)
+        sim.advance(0.01)
+        if i == reinit_around:
+            sim._init_solver(sim._state(), sim.time, True, 1.0)
+    return (sim.marker_pose()[1] - p0)[:2]
+
+
+def _crawl(fail_at=(), blow_up_at=(), n=200):
     sim = build_robot(load_morphology("minibot"), SimSettings())
-    solver = _FailingSolver(sim._solver, fail_at)
+    solver = _FailingSolver(sim._solver, fail_at, blow_up_at)
     sim._solver = solver
-    res = run_gait(sim, GAIT, 2.0)
-    return sim, solver, res
+    return sim, solver, _drive(sim, n)
+
+
+def _mirror(k, n=200):
+    return _drive(build_robot(load_morphology("minibot"), SimSettings()), n, reinit_around=k)
 
 
 def test_failed_interval_is_solved_again_and_the_run_continues():
-    ref_sim, _, ref = _crawl()
-    sim, solver, res = _crawl(fail_at={120})
+    sim, solver, d = _crawl(fail_at={80})
     st = sim.solver_statistics()
     assert st["recoveries"] == 1
-    assert ref_sim.solver_statistics()["recoveries"] == 0
     # 200 intervals, one of them failed and solved once more
     assert solver.calls == 201
     assert sim.time == pytest.approx(2.0, abs=1e-12)
     # statistics keep counting across the re-initialisation
     assert st["steps"] >= 1000 and st["newton_iterations"] >= st["steps"]
-    # the same physics: the crawl agrees with the run that never failed within the 10 % the
-    # defaults are validated to (measured 3.2 % of 2.2 cm; re-initialising the solver only
-    # recomputes the accelerations at the interval start, which a contact-rich gait amplifies)
-    d, d_ref = res.displacement[:2], ref.displacement[:2]
-    assert np.linalg.norm(d_ref) > 0.01
-    assert np.linalg.norm(d - d_ref) < 0.10 * np.linalg.norm(d_ref)
+    # the failed attempt leaves no trace: the run equals one that re-initialised the solver
+    # around that interval without failing. (A re-initialisation perturbs the trajectory like
+    # any tiny perturbation; this crawl is sensitive: a 1e-9 m/s kick at 0.8 s changes its
+    # 3 cm by 7 %.)
+    np.testing.assert_allclose(d, _mirror(80), rtol=0, atol=1e-12)
+    assert np.linalg.norm(d) > 0.01
 
 
 def test_second_retry_uses_full_newton_then_gives_up_with_a_clear_error():
@@ -99,7 +122,18 @@ def test_second_retry_uses_full_newton_then_gives_up_with_a_clear_error():
     sim = build_robot(load_morphology("minibot"), SimSettings())
     sim._solver = _FailingSolver(sim._solver, {10, 11, 12})
     with pytest.raises(SimulationDiverged, match="solved again with a fresh solver") as err:
-        run_gait(sim, GAIT, 1.0)
+        _drive(sim, 100)
     assert err.value.body == "solver"
     assert 0.1 <= err.value.time <= 0.11
     assert sim.solver_statistics()["recoveries"] == 2
+
+
+def test_an_interval_that_ends_diverged_is_solved_again():
+    sim, solver, d = _crawl(blow_up_at={80})
+    assert sim.solver_statistics()["recoveries"] == 1 and solver.calls == 201
+    np.testing.assert_allclose(d, _mirror(80), rtol=0, atol=1e-12)
+    sim = build_robot(load_morphology("minibot"), SimSettings())
+    sim._solver = _FailingSolver(sim._solver, (), blow_up_at={30, 31, 32})
+    with pytest.raises(SimulationDiverged, match="has speed 100 m/s") as err:
+        _drive(sim, 100)
+    assert err.value.time == pytest.approx(0.31)  # the end of the interval that blew up

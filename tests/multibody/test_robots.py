@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from multibody import (
+    ContactSettings,
     SimSettings,
     SineGait,
     build_robot,
@@ -63,3 +64,36 @@ def test_default_settings_match_stiff_reference(name):
         assert b.distance > 0.003, f"{name} {g.name}: reference barely moves"
         err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
         assert err < 0.10, f"{name} {g.name}: {100 * err:.1f} % off the reference"
+
+
+def _bottom_vs_every_corner(name: str, corners: str) -> list[tuple[np.ndarray, np.ndarray]]:
+    morph = load_morphology(name)
+    bottom = build_robot(morph, SimSettings(contact=ContactSettings(corners=corners)))
+    every = build_robot(morph, SimSettings(contact=ContactSettings(corners="all")))
+    return [
+        (run_gait(bottom, g, 3.0).displacement[:2], run_gait(every, g, 3.0).displacement[:2])
+        for g in validation_gaits(name)[:2]
+    ]
+
+
+@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
+def test_bottom_hinge_contact_crawls_like_contact_on_every_corner(name):
+    """Bottom corners with the hinge-plane corners give the physics of every corner.
+
+    The reference test above shares the contact geometry of the default, so it cannot see
+    what leaving corners out does. Here the crawls agree to 1e-4 m.
+    """
+    for a, b in _bottom_vs_every_corner(name, "bottom_hinge"):
+        assert np.linalg.norm(a - b) < 0.01 * np.linalg.norm(b), f"{name}: {a} vs {b}"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known (docs/multibody.md, 'Which corners'): the default 'bottom' contact leaves out "
+    "the hinge-plane corners and changes the validation crawls by up to 45 %; remove this "
+    "mark when the default includes them",
+)
+@pytest.mark.parametrize("name", ["minibot", "lizard"])
+def test_default_contact_crawls_like_contact_on_every_corner(name):
+    for a, b in _bottom_vs_every_corner(name, "bottom"):
+        assert np.linalg.norm(a - b) < 0.05 * np.linalg.norm(b), f"{name}: {a} vs {b}"
