@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from _common import cli, save_csv, save_figure, save_json
+from _common import cli, save_evolution_history, save_json
 
 from cosim.evolution import EvolutionSettings, evolve, genome_to_sine_gait, sine_gait_space
 from multibody import build_robot, load_morphology, run_gait
@@ -45,19 +45,15 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     res = evolve(
         fitness, space, settings, checkpoint=out / "evolution_checkpoint.json", progress=not short
     )
-    rows = [(h["generation"], h["best_fitness"], h["mean_fitness"]) for h in res.history]
-    save_csv(out / "evolution_history.csv", ["generation", "best_m", "mean_m"], rows)
-
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    gens = [r[0] for r in rows]
-    ax.plot(gens, [100 * r[1] / duration for r in rows], "o-", label="best")
-    ax.plot(gens, [100 * r[2] / duration for r in rows], "s--", label="mean")
-    ax.axhline(THESIS_YBOT_SINE_CM_S, color="grey", lw=0.8, label="thesis, hand-tuned sine")
-    ax.set(xlabel="generation", ylabel="speed (cm/s)", title="Y-bot sinusoidal gait, evolved")
-    ax.legend()
-    save_figure(fig, out / "evolution.png")
+    history = save_evolution_history(
+        out,
+        "evolution",
+        res.history,
+        "speed (cm/s)",
+        "Y-bot sinusoidal gait, evolved",
+        scale=100 / duration,
+        reference=(THESIS_YBOT_SINE_CM_S, "thesis, hand-tuned sine"),
+    )
     summary = {
         "short": short,
         "settings": settings.__dict__,
@@ -67,9 +63,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
         "best_speed_cm_s": 100 * res.best_fitness / duration,
         "thesis_hand_tuned_sine_cm_s": THESIS_YBOT_SINE_CM_S,
         "best_genome": dict(zip(space.names, res.best_genome.tolist(), strict=True)),
-        "history": [
-            {k: h[k] for k in ("generation", "best_fitness", "mean_fitness")} for h in res.history
-        ],
+        "history": history,
     }
     save_json(out / "evolution.json", summary)
     return summary

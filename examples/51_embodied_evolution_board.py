@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from _common import cli, save_csv, save_figure, save_json
+from _common import cli, save_evolution_history, save_json
 
 from cosim.adapters.board_plant import RobotCamera, RobotServoPlant
 from cosim.embodied import BoardEvaluator
@@ -76,17 +76,9 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
             progress=not short,
         )
         board_errors = board.error_count
-    rows = [(h["generation"], h["best_fitness"], h["mean_fitness"]) for h in res.history]
-    save_csv(out / "embodied_history.csv", ["generation", "best_fitness", "mean_fitness"], rows)
-
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot([r[0] for r in rows], [r[1] for r in rows], "o-", label="best")
-    ax.plot([r[0] for r in rows], [r[2] for r in rows], "s--", label="mean")
-    ax.set(xlabel="generation", ylabel="fitness d / d_max", title="Embodied evolution, Y-bot")
-    ax.legend()
-    save_figure(fig, out / "embodied.png")
+    history = save_evolution_history(
+        out, "embodied", res.history, "fitness d / d_max", "Embodied evolution, Y-bot"
+    )
     summary = {
         "short": short,
         "settings": settings.__dict__,
@@ -102,9 +94,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
         "robot_moved_back_before": moved,
         "board_errors": board_errors,
         "simulation_dropped_s": plant.dropped_s,
-        "history": [
-            {k: h[k] for k in ("generation", "best_fitness", "mean_fitness")} for h in res.history
-        ],
+        "history": history,
     }
     save_json(out / "embodied.json", summary)
     return summary

@@ -76,3 +76,37 @@ def cli(run: Callable[..., dict], description: str) -> None:
     args = ap.parse_args()
     summary = run(args.out, short=args.short)
     print(json.dumps(summary, indent=2, default=_plain))
+
+
+def save_evolution_history(
+    out: Path,
+    stem: str,
+    history: list[dict],
+    ylabel: str,
+    title: str,
+    scale: float = 1.0,
+    reference: tuple[float, str] | None = None,
+) -> list[dict]:
+    """Best and mean fitness per generation as ``<stem>_history.csv`` and ``<stem>.png``.
+
+    ``scale`` multiplies the fitness for the plot (e.g. m -> cm/s); ``reference`` is an
+    optional ``(value, label)`` horizontal line. Returns the rows for a JSON summary.
+    """
+    import matplotlib.pyplot as plt
+
+    rows = [{k: h[k] for k in ("generation", "best_fitness", "mean_fitness")} for h in history]
+    save_csv(
+        Path(out) / f"{stem}_history.csv",
+        ["generation", "best_fitness", "mean_fitness"],
+        [(r["generation"], r["best_fitness"], r["mean_fitness"]) for r in rows],
+    )
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    gens = [r["generation"] for r in rows]
+    ax.plot(gens, [scale * r["best_fitness"] for r in rows], "o-", label="best")
+    ax.plot(gens, [scale * r["mean_fitness"] for r in rows], "s--", label="mean")
+    if reference is not None:
+        ax.axhline(reference[0], color="grey", lw=0.8, label=reference[1])
+    ax.set(xlabel="generation", ylabel=ylabel, title=title)
+    ax.legend()
+    save_figure(fig, Path(out) / f"{stem}.png")
+    return rows
