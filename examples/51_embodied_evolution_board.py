@@ -67,8 +67,14 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
             settle_s=settle,
             d_max=D_MAX * duration,
         )
+
+        def fitness(genome) -> float:
+            broken = len(plant.failures)
+            f = evaluate(genome)
+            return 0.0 if len(plant.failures) > broken else f  # the robot "fell": fitness 0
+
         res = evolve(
-            evaluate,
+            fitness,
             space,
             settings,
             checkpoint=out / "embodied_checkpoint.json",
@@ -93,6 +99,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
         "marker_lost": evaluate.lost_marker,
         "robot_moved_back_before": moved,
         "board_errors": board_errors,
+        "simulation_failures": plant.failures,
         "simulation_dropped_s": plant.dropped_s,
         "history": history,
     }

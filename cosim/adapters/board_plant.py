@@ -22,6 +22,7 @@ import numpy as np
 
 from hardware.errors import ConfigError
 from hardware.vision import CameraModel, FloorPose, SyntheticCamera
+from multibody import SimulationDiverged
 
 __all__ = ["RobotCamera", "RobotServoPlant"]
 
@@ -42,7 +43,8 @@ class RobotServoPlant:
     max_lag_s : float
         If the simulation falls this far behind the wall clock (a slow machine, a paused
         process), the backlog beyond it is dropped and counted in :attr:`dropped_s` rather
-        than simulated in one burst.
+        than simulated in one burst. A simulation that diverges (e.g. a body through the
+        ground) is recorded in :attr:`failures` and the robot is reset to the start.
 
     Raises
     ------
@@ -76,6 +78,7 @@ class RobotServoPlant:
         self.step_s = float(step_s)
         self.max_lag_s = float(max_lag_s)
         self.dropped_s = 0.0
+        self.failures: list[str] = []  # SimulationDiverged messages; the robot was reset
         self._index = {a: i for i, a in enumerate(addresses)}
         self._targets = np.asarray(sim.joint_positions(), dtype=float).copy()
         self._angles_deg = self._read_angles()
@@ -100,7 +103,14 @@ class RobotServoPlant:
                 self._backlog = self.max_lag_s
             n = int(self._backlog / self.step_s + 1e-9)
             if n:
-                self.sim.advance(n * self.step_s)
+                try:
+                    self.sim.advance(n * self.step_s)
+                except SimulationDiverged as exc:
+                    # the simulated robot "broke" (it cannot on the bench): note it and put it
+                    # back at the start, as the operator would, so the board keeps serving
+                    self.failures.append(str(exc))
+                    self.reset()
+                    return
                 self._backlog -= n * self.step_s
                 self._angles_deg = self._read_angles()
 

@@ -140,3 +140,17 @@ def test_board_command_line_rejects_a_bad_robot_or_addresses(capsys):
     assert "unknown morphology 'nosuch'" in capsys.readouterr().err
     assert board_main(["minibot", "--addresses", "0,1,2", "--duration", "0"]) == 2
     assert "needs 2 distinct board addresses" in capsys.readouterr().err
+
+
+def test_a_diverged_simulation_is_recorded_and_the_robot_reset():
+    from multibody import ContactSettings, SimSettings
+
+    settings = SimSettings(contact=ContactSettings(corners="bottom"), max_speed=0.05)
+    sim = build_robot(load_morphology("minibot"), settings)
+    plant = RobotServoPlant(sim)
+    plant.command(0, 170.0)  # a fast swing: the half-module passes the tight 5 cm/s limit
+    for _ in range(50):
+        plant.advance(0.01)
+    assert plant.failures and "limit 0.05 m/s" in plant.failures[0]
+    assert sim.time < 0.5  # it was reset to the start after the failure
+    assert plant.angle(0) == pytest.approx(90.0, abs=0.5)
