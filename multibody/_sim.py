@@ -110,6 +110,12 @@ class RobotSim:
         self._z_ref = self._ref_coords[self._z_idx]
         no_ground = self.settings.contact_settings.corners == "none"
         self._z_floor = -np.inf if no_ground else -_FALL_THROUGH_M
+        sd = self._sys.mbs.systemData
+        self._data_initial = np.asarray(sd.GetDataCoordinates(configuration=_CFG.Initial)).copy()
+        self._ae_initial = np.asarray(sd.GetAECoordinates(configuration=_CFG.Initial)).copy()
+        self._counts_base: dict[str, int] = {}
+        self._steps = 0
+        self._recoveries = 0
         self.reset()
 
     # ------------------------------------------------------------------ properties
@@ -209,7 +215,6 @@ class RobotSim:
         """
         q = np.zeros(self.n_joints) if q0 is None else self._check_q(q0, "q0")
         q = np.clip(q, self._q_lo, self._q_hi)
-        mbs = self._sys.mbs
         if np.any(q != 0.0) and self.morphology.has_loops:
             raise SettingsError(
                 f"reset(q0): robot {self.morphology.name!r} has a closed kinematic loop; "
@@ -217,24 +222,17 @@ class RobotSim:
             )
         coords = self._coordinates_for(q)
         if height:
-            coords[self._z_indices()] += float(height)
-        mbs.systemData.SetODE2Coordinates(coordinates=coords.tolist(), configuration=_CFG.Initial)
-        zeros = [0.0] * len(coords)
-        mbs.systemData.SetODE2Coordinates_t(coordinates=zeros, configuration=_CFG.Initial)
-        for co in self._sys.contacts:
-            nd = mbs.GetObject(co)["nodeNumber"]
-            mbs.SetNodeParameter(nd, "initialCoordinates", [0.1, 0.0, 0.0, 0.0])
+            coords[self._z_idx] += float(height)
         self.set_targets(q)
-        self._sim.timeIntegration.startTime = 0.0
-        self._sim.timeIntegration.endTime = self.settings.solver.step_size
-        self._solver.InitializeSolver(mbs, self._sim)
-        self._solver.it.endTime = 0.0
+        # the assembled contact and constraint state, not what a recovery last left in the
+        # Initial configuration (that made a reset after a recovery differ from a fresh run)
+        rest = (coords, np.zeros_like(coords), self._data_initial, self._ae_initial)
+        self._init_solver(rest, 0.0, True, 1.0)
         if self._jacobian_reuse is not None:
-            self._jacobian_reuse.step_size = None  # the re-initialised solver has no matrix yet
             self._jacobian_reuse.reused = 0
         self._ticks = 0
         self._steps = 0
-        self._counts_base: dict[str, int] = {}
+        self._counts_base = {}
         self._recoveries = 0
         self._check(where="reset")
 
@@ -253,11 +251,8 @@ class RobotSim:
             coords[idx : idx + 3] = t[:3, 3] - ref[:3]
             coords[idx + 3 : idx + 7] = _ep_from_matrix(t[:3, :3]) - ref[3:7]
         if not self.settings.fixed_parts:
-            coords[self._z_indices()] += self._lift(q, shift, poses)
+            coords[self._z_idx] += self._lift(q, shift, poses)
         return coords
-
-    def _z_indices(self) -> list[int]:
-        return [i + 2 for i in self._node_slices]
 
     def _lift(self, q, shift, poses) -> float:
         from multibody._build import _contact_points

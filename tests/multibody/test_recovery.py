@@ -137,3 +137,13 @@ def test_an_interval_that_ends_diverged_is_solved_again():
     with pytest.raises(SimulationDiverged, match="has speed 100 m/s") as err:
         _drive(sim, 100)
     assert err.value.time == pytest.approx(0.31)  # the end of the interval that blew up
+
+
+def test_reset_after_a_recovery_repeats_a_fresh_run():
+    """A recovery writes its start state into Exudyn's Initial configuration; reset() must
+    not inherit that contact and constraint state (it once did: 0.00715 m against 0.00711 m)."""
+    fresh = _drive(build_robot(load_morphology("minibot"), SimSettings()), 100)
+    sim, solver, _ = _crawl(fail_at={40}, n=100)
+    assert sim.solver_statistics()["recoveries"] == 1
+    sim.reset()
+    np.testing.assert_allclose(_drive(sim, 100), fresh, rtol=0, atol=1e-12)
