@@ -8,8 +8,8 @@ import sys
 import threading
 from collections.abc import Sequence
 
-from hardware._board_config import REPORTS, BoardConfig
-from hardware.errors import ConfigError, HardwareError
+from hardware._board_config import REPORTS, BoardConfig, parse_addresses
+from hardware.errors import HardwareError
 from hardware.transport import PtyChannel, SocketServerChannel
 from identification import Calibration, IdentificationError
 
@@ -60,12 +60,7 @@ def serve(args: argparse.Namespace, make_plant=None) -> int:
     from hardware.board import SimulatedBoard
 
     try:
-        try:
-            addresses = tuple(int(a) for a in args.addresses.split(","))
-        except ValueError:
-            raise ConfigError(
-                f"--addresses must be integers like 0,1,2: {args.addresses!r}"
-            ) from None
+        addresses = parse_addresses(args.addresses)
         config = BoardConfig(
             addresses=addresses,
             report=args.report,

@@ -13,6 +13,20 @@ from identification import ServoModel
 REPORTS = ("deg", "counts")
 
 
+def parse_addresses(text: str, option: str = "--addresses") -> tuple[int, ...]:
+    """Servo addresses from a comma-separated command-line value such as ``"0,1,2"``.
+
+    Raises
+    ------
+    ConfigError
+        A value that is not a comma-separated list of integers (naming ``option``).
+    """
+    try:
+        return tuple(int(a) for a in text.split(","))
+    except ValueError:
+        raise ConfigError(f"{option} must be integers like 0,1,2: {text!r}") from None
+
+
 @dataclass(frozen=True)
 class BoardConfig:
     """Settings of a :class:`SimulatedBoard`.

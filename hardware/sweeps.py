@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hardware._board_config import parse_addresses
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import elapsed_us
@@ -145,12 +146,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (2 on bad input or a failed link)."""
     args = build_parser().parse_args(argv)
     try:
-        try:
-            addresses = [int(a) for a in args.addresses.split(",")]
-        except ValueError:
-            raise ConfigError(
-                f"--addresses must be integers like 0,1,2: {args.addresses!r}"
-            ) from None
+        addresses = list(parse_addresses(args.addresses))
         plan = SweepPlan.uniform(
             args.step, args.min_angle, args.max_angle, sweeps=args.sweeps, settle_s=args.settle
         )
