@@ -295,9 +295,9 @@ class GeneticEvolution:
             evo.seed_tries = int(data["seed_tries"])
             evo.history = list(data["history"])
             evo.rng.bit_generator.state = data["rng"]
+        except EvolutionError:
+            raise
         except (KeyError, TypeError, ValueError) as exc:
-            if isinstance(exc, EvolutionError):
-                raise
             raise EvolutionError(f"{where}: not an evolution checkpoint ({exc!r})") from None
         if len(evo.population) != evo.settings.population or len(evo.fitness) != len(
             evo.population

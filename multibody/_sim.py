@@ -420,15 +420,16 @@ class RobotSim:
         v_all = np.asarray(sd.GetODE2Coordinates_t())
         q_all = np.asarray(sd.GetODE2Coordinates())
         z = q_all[self._z_idx] + self._z_ref
+        finite_q = math.isfinite(q_all.sum())
         # fast path: squared speed and (|omega|/2)^2 of every body in one product, against the
         # squared limits; a NaN or inf fails a comparison and falls through to the detailed check
         if (
             ((v_all * v_all) @ self._sq_select <= self._sq_limits).all()
-            and math.isfinite(q_all.sum())
+            and finite_q
             and z.min() >= self._z_floor
         ):
             return None
-        if math.isfinite(q_all.sum()) and z.min() < self._z_floor:
+        if finite_q and z.min() < self._z_floor:
             bi = int(np.argmin(z))
             body = self._sys.body_names[bi]
             return SimulationDiverged(
