@@ -88,11 +88,11 @@ def _contact_points(b: Block, r: float, corners: str) -> np.ndarray:
 def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.ndarray:
     """Contact-sphere centres (part frame) of block ``b``.
 
-    ``"bottom"``: the vertices on the block's face nearest the ground at zero joint angles,
-    without those on a module's hinge plane (the default; see ``docs/multibody.md``, "Which
-    corners": this changes crawls against every corner by up to 45 %); ``"bottom_hinge"``: the
-    same face's vertices including the hinge-plane ones (the same crawls as every corner on the
-    12 validation gaits); ``"all"``: every vertex.
+    ``"bottom"`` (the default): the vertices on the block's face nearest the ground at zero
+    joint angles (on the 12 validation gaits the same crawls as every vertex);
+    ``"bottom_outer"``: the same without those on a module's hinge plane (the default before
+    version 0.4; it changes those crawls by up to 45 %, see ``docs/multibody.md``, "Which
+    corners"); ``"all"``: every vertex.
     """
     pts = _contact_points(b, cs.sphere_radius, cs.corners)
     if cs.corners == "none":
@@ -102,7 +102,7 @@ def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.n
     world_z = (pts @ pose[:3, :3].T + pose[:3, 3])[:, 2]
     on_bottom = world_z < world_z.min() + 1e-6
     pts = pts[on_bottom]
-    if pt.active and cs.corners == "bottom":
+    if pt.active and cs.corners == "bottom_outer":
         axis = np.asarray(pt.hinge_axis)
         rel = b.vertices()[on_bottom] - np.asarray(pt.hinge_origin)
         rel_perp = rel - np.outer(rel @ axis, axis)

@@ -1,6 +1,8 @@
 """Intra-Configuration Force (ICF) experiments (thesis 3.3.1).
 
-Oscillate some modules, hold the others at 0 and measure how much the held modules move.
+Oscillate some modules, hold the others at 0 and measure how much the held modules move (the
+thesis's measure) and the torque their servos exert (the force itself, which the simulation
+can read and the thesis's robot could not).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from multibody.errors import SettingsError
 
 @dataclass(frozen=True)
 class IcfResult:
-    """Statistics of the held modules' measured positions.
+    """Statistics of the held modules' measured positions and servo torques.
 
     Attributes
     ----------
@@ -24,11 +26,19 @@ class IcfResult:
         Names of the modules commanded to 0.
     mean_deg, sd_deg : ndarray
         Mean and standard deviation of each held module's hinge angle, deg.
+    torque_mean, torque_sd : ndarray
+        Mean and standard deviation of each held servo's torque, N m.
+    torque_peak : ndarray
+        Median over the oscillation cycles of each cycle's largest |torque| of each held
+        servo, N m (the force peaks that the thesis explains by coinciding pushes).
     """
 
     held: tuple[str, ...]
     mean_deg: np.ndarray
     sd_deg: np.ndarray
+    torque_mean: np.ndarray
+    torque_sd: np.ndarray
+    torque_peak: np.ndarray
 
 
 def icf_experiment(
@@ -76,12 +86,24 @@ def icf_experiment(
     idx = [names.index(n) for n in held]
     gait = SineGait(amp, ph, frequency)
     sim.reset()
-    samples = []
+    samples, torques = [], []
     for k in range(int(round(duration / macro_step))):
         t = k * macro_step
         sim.set_targets(gait.targets(t))
         sim.advance(macro_step)
         if t >= settle:
             samples.append(sim.joint_positions()[idx])
+            torques.append(sim.read_sensors().torque[idx])
     q = np.degrees(np.asarray(samples))
-    return IcfResult(held, q.mean(axis=0), q.std(axis=0))
+    tq = np.asarray(torques).reshape(len(torques), len(idx))
+    per_cycle = max(1, int(round(1.0 / (frequency * macro_step))))
+    n_cycles = max(1, len(tq) // per_cycle)
+    cycles = np.abs(tq[: n_cycles * per_cycle]).reshape(n_cycles, -1, len(idx))
+    return IcfResult(
+        held,
+        q.mean(axis=0),
+        q.std(axis=0),
+        tq.mean(axis=0),
+        tq.std(axis=0),
+        np.median(cycles.max(axis=1), axis=0),
+    )

@@ -32,10 +32,11 @@ class ContactSettings:
         Coefficient of restitution used by impact models 1 and 2.
     corners : str
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
-        angles, without a module's inner corners on its hinge plane; ``"bottom_hinge"``: with
-        them (on the 12 validation gaits the same crawl as every corner, while ``"bottom"``
-        differs by up to 45 %: see docs/multibody.md, "Which corners"); ``"all"``: every block
-        vertex (robots that roll or flip); ``"none"``: no ground contact (rigs).
+        angles (on the 12 validation gaits the same crawls as every corner);
+        ``"bottom_outer"``: the same without a module's inner corners on its hinge plane (the
+        default before version 0.4, fewer contacts but crawls up to 45 % off: see
+        docs/multibody.md, "Which corners"); ``"all"``: every block vertex (robots that roll or
+        flip); ``"none"``: no ground contact (rigs).
     """
 
     stiffness: float = 1.0e4
@@ -150,9 +151,9 @@ class SimSettings:
                 f"SimSettings.contact: unknown preset {self.contact!r}; "
                 f"use one of {sorted(CONTACT_PRESETS)} or a ContactSettings"
             )
-        if self.contact_settings.corners not in {"bottom", "bottom_hinge", "all", "none"}:
+        if self.contact_settings.corners not in {"bottom", "bottom_outer", "all", "none"}:
             raise SettingsError(
-                f"ContactSettings.corners must be 'bottom', 'bottom_hinge', 'all' or 'none', "
+                f"ContactSettings.corners must be 'bottom', 'bottom_outer', 'all' or 'none', "
                 f"got {self.contact_settings.corners!r}"
             )
         if not self.solver.step_size > 0:

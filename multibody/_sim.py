@@ -130,6 +130,11 @@ class RobotSim:
         return self.morphology.joint_names
 
     @property
+    def n_contacts(self) -> int:
+        """Number of corner contact spheres against the ground (ContactSettings.corners)."""
+        return len(self._sys.contacts)
+
+    @property
     def body_names(self) -> tuple[str, ...]:
         """Rigid bodies (clusters of rigidly connected segments)."""
         return tuple(self._sys.body_names)
@@ -436,8 +441,8 @@ class RobotSim:
                 f"robot {self.morphology.name!r} fell through the ground in {where} at t = "
                 f"{t:.4f} s: body {body!r} is {-z[bi] * 1000:.0f} mm below it; it "
                 "touched the ground with a face that has no contact spheres (ContactSettings "
-                "corners='bottom'); use ContactSettings(corners='all') for motions that roll "
-                "or tip the modules this far",
+                f"corners={self.settings.contact_settings.corners!r}); use "
+                "ContactSettings(corners='all') for motions that roll or tip the modules this far",
                 t,
                 body,
             )

@@ -125,12 +125,14 @@ def phases_from_states(t: np.ndarray, phi: np.ndarray) -> PhaseData:
 def peak_times(t: np.ndarray, y: np.ndarray, min_prominence: float = 0.1) -> np.ndarray:
     """Times (s) of the local maxima of a 1-D signal, refined by parabolic interpolation.
 
-    Peaks must stand out by at least ``min_prominence`` times the signal's range.
+    Peaks must stand out by at least ``min_prominence`` times the signal's range and lie above
+    its mean: a ripple near a trough (a joint whose servo is stopped by the ground for part of
+    the cycle) is not a cycle's peak, and counting it would double the phase's rate there.
     """
     span = float(np.ptp(y))
     if span == 0:
         return np.empty(0)
-    idx, _ = find_peaks(y, prominence=min_prominence * span)
+    idx, _ = find_peaks(y, prominence=min_prominence * span, height=float(np.mean(y)))
     idx = idx[(idx > 0) & (idx < len(y) - 1)]
     a, b, c = y[idx - 1], y[idx], y[idx + 1]
     denom = a - 2 * b + c

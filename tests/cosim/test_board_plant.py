@@ -143,9 +143,9 @@ def test_board_command_line_rejects_a_bad_robot_or_addresses(capsys):
 
 
 def test_a_diverged_simulation_is_recorded_and_the_robot_reset():
-    from multibody import ContactSettings, SimSettings
+    from multibody import SimSettings
 
-    settings = SimSettings(contact=ContactSettings(corners="bottom"), max_speed=0.05)
+    settings = SimSettings(max_speed=0.05)
     sim = build_robot(load_morphology("minibot"), settings)
     plant = RobotServoPlant(sim)
     plant.command(0, 170.0)  # a fast swing: the half-module passes the tight 5 cm/s limit

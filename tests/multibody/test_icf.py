@@ -21,12 +21,17 @@ def test_minibot_icf_asymmetry(tmp_path, load_example):
 
 
 def test_tripod_icf_in_phase_exceeds_anti_phase(tmp_path, load_example):
+    """In phase, M1 and M2 push on the held M3 at the same time: higher force peaks.
+
+    The force is read as M3's servo torque (median per-cycle peak); the short run measured
+    38.6 mN m in phase against 27.5 anti-phase (20 s runs: docs/multibody.md, ICF).
+    """
     s = load_example("21_multibody_icf_tripod.py").run(tmp_path, short=True)
-    assert s["m3_sd_in_phase_deg"] > 2.0 * s["m3_sd_anti_phase_deg"]
-    sweep = s["phase_sweep"]
-    assert sweep["0"]["sd_deg"] > sweep["90"]["sd_deg"] > sweep["180"]["sd_deg"]
+    assert s["m3_torque_peak_in_phase_mNm"] > 1.2 * s["m3_torque_peak_anti_phase_mNm"]
     # more friction, more force on the held module
-    assert s["cof_sweep"]["0.8"]["sd_deg"] > s["cof_sweep"]["0.2"]["sd_deg"]
+    cof = s["cof_sweep"]
+    assert cof["0.8"]["sd_deg"] > cof["0.2"]["sd_deg"]
+    assert cof["0.8"]["torque_peak_mNm"] > cof["0.2"]["torque_peak_mNm"]
     for f in (
         "icf_tripod_cases.csv",
         "icf_tripod_phase.csv",
@@ -36,6 +41,20 @@ def test_tripod_icf_in_phase_exceeds_anti_phase(tmp_path, load_example):
         "icf_tripod_cof.png",
     ):
         assert (tmp_path / f).stat().st_size > 100
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known (docs/multibody.md, ICF): with contact on the whole bottom face M3's angle "
+    "SD is the same in phase and anti-phase (0.19 vs 0.20 deg, under the 0.5 deg dead band); "
+    "it was 4x larger in phase only when the hinge-plane corners were missing",
+)
+def test_tripod_icf_angle_sd_in_phase_exceeds_anti_phase():
+    sim = build_robot(load_morphology("tripod"))
+    a = math.pi / 4
+    in_phase = icf_experiment(sim, {"m1": a, "m2": a}, duration=4.0)
+    anti = icf_experiment(sim, {"m1": a, "m2": a}, {"m2": math.pi}, duration=4.0)
+    assert in_phase.sd_deg[0] > 1.5 * anti.sd_deg[0]
 
 
 def test_icf_rejects_unknown_modules():

@@ -77,23 +77,22 @@ def _bottom_vs_every_corner(name: str, corners: str) -> list[tuple[np.ndarray, n
 
 
 @pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
-def test_bottom_hinge_contact_crawls_like_contact_on_every_corner(name):
-    """Bottom corners with the hinge-plane corners give the physics of every corner.
+def test_default_contact_crawls_like_contact_on_every_corner(name):
+    """The default bottom-face corners give the physics of contact on every vertex.
 
     The reference test above shares the contact geometry of the default, so it cannot see
-    what leaving corners out does. Here the crawls agree to 1e-4 m.
+    what leaving corners out does. Here the crawls agree to 1 %; without the hinge-plane
+    corners (``"bottom_outer"``, the default before 0.4) they differed by up to 45 %.
     """
-    for a, b in _bottom_vs_every_corner(name, "bottom_hinge"):
+    for a, b in _bottom_vs_every_corner(name, "bottom"):
         assert np.linalg.norm(a - b) < 0.01 * np.linalg.norm(b), f"{name}: {a} vs {b}"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known (docs/multibody.md, 'Which corners'): the default 'bottom' contact leaves out "
-    "the hinge-plane corners and changes the validation crawls by up to 45 %; remove this "
-    "mark when the default includes them",
-)
-@pytest.mark.parametrize("name", ["minibot", "lizard"])
-def test_default_contact_crawls_like_contact_on_every_corner(name):
-    for a, b in _bottom_vs_every_corner(name, "bottom"):
-        assert np.linalg.norm(a - b) < 0.05 * np.linalg.norm(b), f"{name}: {a} vs {b}"
+def test_outer_bottom_corners_miss_the_hinge_plane_contacts():
+    """``"bottom_outer"`` keeps the pre-0.4 geometry: fewer contacts and a different crawl."""
+    morph = load_morphology("lizard")
+    outer = build_robot(morph, SimSettings(contact=ContactSettings(corners="bottom_outer")))
+    bottom = build_robot(morph, SimSettings())
+    assert outer.n_contacts < bottom.n_contacts
+    ((a, b),) = _bottom_vs_every_corner("lizard", "bottom_outer")[:1]
+    assert np.linalg.norm(a - b) > 0.05 * np.linalg.norm(b)

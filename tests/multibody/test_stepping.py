@@ -19,6 +19,7 @@ from multibody import (
     build_robot,
     load_morphology,
     run_gait,
+    validation_gaits,
 )
 from multibody._geometry import euler_angles_zyx
 
@@ -141,22 +142,29 @@ def test_heading_roll_pitch_match_scipy(yaw, pitch, roll):
 
 
 def test_jacobian_reuse_across_advance_calls_keeps_the_solution():
-    """Keeping the Newton matrix between set-point intervals saves Jacobians, not accuracy."""
+    """Keeping the Newton matrix between set-point intervals saves Jacobians, not accuracy.
+
+    Summed over Minibot's four validation gaits (3 s each): measured 3093 Jacobians with reuse
+    against 3785 without. It is not a saving on every gait (phase +2: 1309 against 1155), so
+    the test does not pick one.
+    """
     morph = load_morphology("minibot")
-    gait = SineGait((0.7, 0.7), (0.0, 2.0), 1.0)
-    runs = {}
-    for reuse in (True, False):
-        s = SimSettings()
-        sim = build_robot(morph, s.with_(solver=replace(s.solver, reuse_jacobian=reuse)))
-        d = run_gait(sim, gait, 3.0).displacement[:2]
-        runs[reuse] = (d, sim.solver_statistics())
-    (d_on, st_on), (d_off, st_off) = runs[True], runs[False]
-    assert st_off["jacobians_reused"] == 0
-    # most of the 300 set-point intervals start without a new Jacobian
-    assert st_on["jacobians_reused"] > 200
-    assert st_on["jacobians"] < st_off["jacobians"] - 200
-    # the step count covers at least 3 s at the 2 ms maximum step
-    assert st_on["steps"] >= 1500 and st_off["steps"] >= 1500
-    # same physics: the ~4 cm xy crawls agree within 5 % (measured 1.6 %; both are within
-    # 10 % of the stiff reference, test_robots.py)
-    assert np.linalg.norm(d_on - d_off) < 0.05 * np.linalg.norm(d_off)
+    totals = {True: 0, False: 0}
+    for gait in validation_gaits("minibot"):
+        runs = {}
+        for reuse in (True, False):
+            s = SimSettings()
+            sim = build_robot(morph, s.with_(solver=replace(s.solver, reuse_jacobian=reuse)))
+            d = run_gait(sim, gait, 3.0).displacement[:2]
+            runs[reuse] = (d, sim.solver_statistics())
+            totals[reuse] += runs[reuse][1]["jacobians"]
+        (d_on, st_on), (d_off, st_off) = runs[True], runs[False]
+        assert st_off["jacobians_reused"] == 0
+        # most of the 300 set-point intervals start without a new Jacobian
+        assert st_on["jacobians_reused"] > 200
+        # the step count covers at least 3 s at the 2 ms maximum step
+        assert st_on["steps"] >= 1500 and st_off["steps"] >= 1500
+        # same physics: the ~5 cm xy crawls agree within 8 % (measured <= 5.3 %; both are
+        # within 10 % of the stiff reference, test_robots.py)
+        assert np.linalg.norm(d_on - d_off) < 0.08 * np.linalg.norm(d_off), gait.name
+    assert totals[True] < 0.9 * totals[False]

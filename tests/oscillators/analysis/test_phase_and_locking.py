@@ -9,6 +9,7 @@ from oscillators.analysis import (
     circular_sd,
     cycles_to_converge,
     kuramoto_order,
+    peak_times,
     phase_differences,
     phases_from_events,
     phases_from_hilbert,
@@ -39,6 +40,17 @@ def test_three_phase_definitions_agree_on_a_cosine():
     # events: phase 0 mod 2 pi at the peaks, same as the state's phase
     ok = np.isfinite(ev.phase[:, 0])
     np.testing.assert_allclose(wrap(ev.phase[ok, 0] - true[ok, 0]), 0, atol=2e-3)
+
+
+def test_events_ignore_a_ripple_at_the_trough():
+    """A joint held up by the ground near its trough (the YaMoR snake's middle joint under
+    the corrected contact) shows a small local maximum there; it is not a cycle's peak."""
+    true, y = _cosines([0.0])
+    rippled = y + 0.15 * np.exp(-((wrap(true - np.pi) / 0.15) ** 2))  # prominence ~ 15 %
+    ev = phases_from_events(T, rippled)
+    ok = np.isfinite(ev.phase[:, 0])
+    np.testing.assert_allclose(wrap(ev.phase[ok, 0] - true[ok, 0]), 0, atol=5e-3)
+    assert peak_times(T, rippled[:, 0]).size == peak_times(T, y[:, 0]).size == 9
 
 
 def test_hilbert_refuses_non_oscillating_signals():
