@@ -204,6 +204,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
                     contactDamping=cs.damping,
                     impactModel=cs.impact_model,
                     restitutionCoefficient=cs.restitution,
+                    minimumImpactVelocity=cs.minimum_impact_velocity,
                 )
             )
             contacts.append(co)

@@ -30,6 +30,8 @@ class ContactSettings:
         grows with penetration: continuous at touch-down), 2 Gonthier et al.
     restitution : float
         Coefficient of restitution used by impact models 1 and 2.
+    minimum_impact_velocity : float
+        Lower bound of the impact velocity in the damping of impact models 1 and 2, m/s.
     corners : str
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
         angles (on the 12 validation gaits the same crawls as every corner);
@@ -46,6 +48,7 @@ class ContactSettings:
     ground_radius: float = 1.0e4
     impact_model: int = 1
     restitution: float = 0.3
+    minimum_impact_velocity: float = 0.01
     corners: str = "bottom"
 
 

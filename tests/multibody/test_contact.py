@@ -63,3 +63,29 @@ def test_falling_through_the_ground_is_reported_not_simulated_on():
     assert e.value.body in sim.body_names and 0.5 < e.value.time < 2.0
     sim = build_robot(morph, SimSettings(contact=ContactSettings(corners="all")))
     run_gait(sim, gait, 2.0, ramp=0.0)  # no error
+
+
+def test_contact_damping_does_not_glue_corners_to_the_ground():
+    """Hunt-Crossley damping scales with 1 / impact velocity; a corner that touched down
+    slowly pulled on the ground when it lifted off (-56 N on a Y-bot corner at 44 s of a
+    100 s crawl, 1.8 mm penetration elsewhere). ``minimum_impact_velocity`` bounds it: here a
+    module dropped 2 mm and flexing +-0.6 rad pulls with at most 0.0095 N (0.074 N with the
+    bound off), against its 0.54 N weight."""
+
+    def least_normal_force(v0: float) -> float:
+        contact = ContactSettings(minimum_impact_velocity=v0)
+        sim = build_robot(parse_morphology(ONE, "one"), SimSettings(contact=contact))
+        sim.reset(height=0.002)
+        for _ in range(50):
+            sim.advance(0.01)
+        least = 0.0
+        for target in (0.6, -0.6, 0.6):
+            sim.set_targets(np.array([target]))
+            for _ in range(400):
+                sim.advance(0.001)
+                least = min(least, float(sim.read_sensors().contact_forces[:, 2].min()))
+        return least
+
+    assert ContactSettings().minimum_impact_velocity == 0.01
+    assert least_normal_force(0.01) > -0.02
+    assert least_normal_force(0.0) < -0.05  # what the bound removes
