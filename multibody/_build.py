@@ -91,7 +91,7 @@ def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.n
     ``"bottom"`` (the default): the vertices on the block's face nearest the ground at zero
     joint angles (on the 12 validation gaits the same crawls as every vertex);
     ``"bottom_outer"``: the same without those on a module's hinge plane (the default before
-    version 0.4; it changes those crawls by up to 45 %, see ``docs/multibody.md``, "Which
+    version 0.2; it changes those crawls by up to 45 %, see ``docs/multibody.md``, "Which
     corners"); ``"all"``: every vertex.
     """
     pts = _contact_points(b, cs.sphere_radius, cs.corners)

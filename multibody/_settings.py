@@ -36,7 +36,7 @@ class ContactSettings:
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
         angles (on the 12 validation gaits the same crawls as every corner);
         ``"bottom_outer"``: the same without a module's inner corners on its hinge plane (the
-        default before version 0.4, fewer contacts but crawls up to 45 % off: see
+        default before version 0.2, fewer contacts but crawls up to 45 % off: see
         docs/multibody.md, "Which corners"); ``"all"``: every block vertex (robots that roll or
         flip); ``"none"``: no ground contact (rigs).
     """

@@ -82,14 +82,14 @@ def test_default_contact_crawls_like_contact_on_every_corner(name):
 
     The reference test above shares the contact geometry of the default, so it cannot see
     what leaving corners out does. Here the crawls agree to 1 %; without the hinge-plane
-    corners (``"bottom_outer"``, the default before 0.4) they differed by up to 45 %.
+    corners (``"bottom_outer"``, the default before 0.2) they differed by up to 45 %.
     """
     for a, b in _bottom_vs_every_corner(name, "bottom"):
         assert np.linalg.norm(a - b) < 0.01 * np.linalg.norm(b), f"{name}: {a} vs {b}"
 
 
 def test_outer_bottom_corners_miss_the_hinge_plane_contacts():
-    """``"bottom_outer"`` keeps the pre-0.4 geometry: fewer contacts and a different crawl."""
+    """``"bottom_outer"`` keeps the pre-0.2 geometry: fewer contacts and a different crawl."""
     morph = load_morphology("lizard")
     outer = build_robot(morph, SimSettings(contact=ContactSettings(corners="bottom_outer")))
     bottom = build_robot(morph, SimSettings())
