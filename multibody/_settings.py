@@ -159,6 +159,12 @@ class SimSettings:
                 f"ContactSettings.corners must be 'bottom', 'bottom_outer', 'all' or 'none', "
                 f"got {self.contact_settings.corners!r}"
             )
+        v0 = self.contact_settings.minimum_impact_velocity
+        if not (math.isfinite(v0) and v0 >= 0.0):
+            raise SettingsError(
+                f"ContactSettings.minimum_impact_velocity must be a finite number >= 0 m/s, "
+                f"got {v0}"
+            )
         if not self.solver.step_size > 0:
             raise SettingsError(
                 f"SolverSettings.step_size must be > 0, got {self.solver.step_size}"

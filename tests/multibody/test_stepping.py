@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from multibody import (
+    ContactSettings,
     PotentiometerModel,
     SettingsError,
     SimSettings,
@@ -73,6 +74,10 @@ def test_bad_arguments_raise_settings_error(minibot):
         SimSettings(contact="mushy")
     with pytest.raises(SettingsError, match="cof"):
         SimSettings(cof=-1.0)
+    with pytest.raises(SettingsError, match="minimum_impact_velocity .* got -0.01"):
+        SimSettings(contact=ContactSettings(minimum_impact_velocity=-0.01))
+    with pytest.raises(SettingsError, match="corners must be .* got 'top'"):
+        SimSettings(contact=ContactSettings(corners="top"))
 
 
 def test_hub_robots_are_kinematic_trees_and_reset_to_any_pose():
