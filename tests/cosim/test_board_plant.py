@@ -74,7 +74,7 @@ def test_a_gait_sent_over_serial_crawls_and_the_camera_measures_it():
         true_last = plant.floor_pose()
     measured = distance_travelled(first, last)
     true = distance_travelled(true_first, true_last)
-    assert true > 0.03  # the robot crawled (10.8 cm measured)
+    assert true > 0.03  # the robot crawled (11.0 cm measured)
     # the camera sees what the simulation did: two detections, each within about one 2.9 mm
     # pixel (3.0 mm difference measured)
     assert measured == pytest.approx(true, abs=0.006)
