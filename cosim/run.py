@@ -120,6 +120,11 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return replace(cfg, **kw)
 
 
+def _seconds(value) -> str:
+    """A link duration as given (seconds or a string such as ``"50ms"``) in seconds."""
+    return "none" if value is None else f"{parse_duration(value):g}"
+
+
 def format_summary(summary: dict) -> str:
     """Human-readable summary lines."""
     r, s = summary["results"], summary["settings"]
@@ -128,7 +133,8 @@ def format_summary(summary: dict) -> str:
         f"robot {summary['info']['morphology']} ({', '.join(summary['info']['modules'])}), "
         f"controller {s['controller']}, {s['duration']:g} s simulated in "
         f"{r['wall_time_s']:.1f} s ({r['real_time_factor']:.1f}x real time)",
-        f"links: period {ln['period']} s, delay {ln['delay']} s, jitter {ln['jitter']} s, "
+        f"links: period {_seconds(ln['period'])} s, delay {_seconds(ln['delay'])} s, "
+        f"jitter {_seconds(ln['jitter'])} s, "
         f"loss {ln['loss']}, policy {ln['policy']}",
         f"distance {100 * r['distance_m']:.1f} cm, speed {r['speed_cm_s']:.2f} cm/s, "
         f"{'upright' if r['upright_at_end'] else 'FLIPPED'} at the end",

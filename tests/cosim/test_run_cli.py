@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cosim import ACCEPTED_FORMS, DurationError, ScenarioError, parse_duration
-from cosim.run import build_parser, config_from_args, main
+from cosim.run import build_parser, config_from_args, format_summary, main
 from cosim.scenario import load_scenario
 
 
@@ -200,6 +200,8 @@ plot = false
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     per_edge = summary["results"]["links_per_edge"]
     assert all(v["lost_outage"] == 4 for v in per_edge.values())  # sends at 0.2, .25, .3, .35 s
+    # durations written as strings in the file are printed in seconds
+    assert "links: period 0.05 s, delay 0.1 s, jitter 0 s," in format_summary(summary)
 
 
 def test_bad_scenario_lists_problems(tmp_path):
