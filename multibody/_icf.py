@@ -93,7 +93,7 @@ def icf_experiment(
         sim.advance(macro_step)
         if t >= settle:
             samples.append(sim.joint_positions()[idx])
-            torques.append(sim.read_sensors().torque[idx])
+            torques.append(sim.joint_torques()[idx])
     q = np.degrees(np.asarray(samples))
     tq = np.asarray(torques).reshape(len(torques), len(idx))
     per_cycle = max(1, int(round(1.0 / (frequency * macro_step))))

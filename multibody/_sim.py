@@ -472,6 +472,12 @@ class RobotSim:
         mbs = self._sys.mbs
         return np.array([mbs.GetObjectOutput(s, _OV.Rotation) for s in self._sys.springs])
 
+    def joint_torques(self) -> np.ndarray:
+        """Torques the servos exert on their hinges, N m."""
+        mbs = self._sys.mbs
+        tq = -np.array([mbs.GetObjectOutput(s, _OV.TorqueLocal) for s in self._sys.springs])
+        return tq.reshape(-1)
+
     def body_pose(self, bi: int) -> tuple[np.ndarray, np.ndarray]:
         """Rotation matrix and position (m) of body ``bi``'s frame."""
         mbs = self._sys.mbs
@@ -501,7 +507,6 @@ class RobotSim:
         mbs = self._sys.mbs
         q = self.joint_positions()
         qd = np.array([mbs.GetObjectOutput(s, _OV.AngularVelocityLocal) for s in self._sys.springs])
-        tq = -np.array([mbs.GetObjectOutput(s, _OV.TorqueLocal) for s in self._sys.springs])
         rel, pos = self.marker_pose()
         yaw, pitch, roll = euler_angles_zyx(rel)
         # the connector reports the force on marker 0 (the ground sphere); negate for the robot
@@ -511,7 +516,7 @@ class RobotSim:
             q=q,
             qd=qd.reshape(-1),
             q_target=self._targets.copy(),
-            torque=tq.reshape(-1),
+            torque=self.joint_torques(),
             marker_position=pos,
             heading=yaw,
             roll=roll,

@@ -106,6 +106,8 @@ def test_sensors_shapes_and_signs(minibot):
     minibot.advance(0.5)
     s = minibot.read_sensors()
     assert s.q.shape == s.qd.shape == s.torque.shape == (2,)
+    np.testing.assert_array_equal(minibot.joint_torques(), s.torque)
+    np.testing.assert_array_equal(minibot.joint_positions(), s.q)
     assert s.marker_position.shape == (3,)
     assert s.contact_forces.shape[1] == 3
     # the contacts carry the robot's weight (2 x 0.055 kg) when at rest
