@@ -25,6 +25,18 @@ from .master import Master
 __all__ = ["CONTROLLERS", "Outputs", "RunConfig", "Timing", "build_master", "run_experiment"]
 
 CONTROLLERS = ("cpg", "sinusoidal", "fourier", "inverse", "neural")
+INITIAL_PHASES = ("random", "zero")
+
+
+def initial_phases(kind: str, seed: int, n: int) -> np.ndarray:
+    """Initial CPG phases (rad): seeded uniform draws in [0, 2 pi) or all zero.
+
+    The generator is ``numpy.random.default_rng([seed, 7919])``, a stream of its own so that
+    the links' random draws (seeded by ``seed`` alone) do not change with the robot's size.
+    """
+    if kind == "zero":
+        return np.zeros(n)
+    return np.random.default_rng([seed, 7919]).uniform(0.0, 2 * np.pi, n)
 
 
 @dataclass(frozen=True)
@@ -80,6 +92,11 @@ class RunConfig:
         Contact preset of :class:`multibody.SimSettings` (``"default"`` or ``"sweep"``).
     seed
         Master seed (links' random generators, random initial phases).
+    initial_phases
+        ``"random"`` (default): the oscillators start from phases drawn uniformly in
+        [0, 2 pi) from a generator seeded by ``seed`` (its own stream, independent of the
+        links'), at zero amplitude and offset, so that symmetric bodies do not stay
+        synchronised; ``"zero"``: every phase 0 (the behaviour before 0.3).
     timing, outputs
         See :class:`Timing` and :class:`Outputs`.
     """
@@ -92,12 +109,17 @@ class RunConfig:
     cof: float = 0.8
     contact: str = "default"
     seed: int = 0
+    initial_phases: str = "random"
     timing: Timing = field(default_factory=Timing)
     outputs: Outputs = field(default_factory=Outputs)
 
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLERS:
             raise ScenarioError(f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
+        if self.initial_phases not in INITIAL_PHASES:
+            raise ScenarioError(
+                f"initial_phases must be one of {INITIAL_PHASES}, got {self.initial_phases!r}"
+            )
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise ScenarioError(f"duration must be > 0 s, got {self.duration!r}")
 
@@ -147,7 +169,9 @@ def build_master(cfg: RunConfig):
     }
     if cfg.controller == "cpg":
         net, p = gait.network(nodes, edges)
-        x0 = net.initial_state(phi=0.0, r=0.0, x=0.0)
+        x0 = net.initial_state(
+            phi=initial_phases(cfg.initial_phases, cfg.seed, net.n), r=0.0, x=0.0
+        )
         cpg = distributed_cpg(net, p, x0, link=cfg.link, step=t.control_step)
         cpg.add_to(m)
         cpg.drive(m, "plant.q_ref")
