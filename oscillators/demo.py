@@ -1,8 +1,15 @@
 """A command-line look at a CPG: ``python -m oscillators [--graph chain|ring|star] [-n 5] ...``.
 
-Builds the network, compiles it, runs it from a random start and prints period, amplitudes,
-offsets, phase lags against the desired ones and the cycles to converge (paper Fig. 8
-measure); ``--plot FILE.png`` writes the paper's four-panel figure.
+Builds the network, compiles it, runs it and prints period, amplitudes, offsets, phase lags
+against the desired ones, the pattern it locked to (see :mod:`oscillators.analysis.patterns`)
+and the cycles to converge (paper Fig. 8 measure); ``--plot FILE.png`` writes the paper's
+four-panel figure.
+
+Start (``--start``): ``near`` (default) draws the phases within +-0.5 rad of the wanted
+pattern, amplitudes and offsets at random, from ``--seed``, so that multistable networks
+(rings of five and more) reach the wanted pattern; ``random`` draws every phase uniformly in
+[0, 2 pi) (paper Fig. 4), which on such rings often locks to another pattern: the run then
+prints a warning.
 """
 
 from __future__ import annotations
@@ -13,7 +20,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .analysis import cycles_to_converge, phase_differences, phases_from_states, steady_state
+from .analysis import (
+    cycles_to_converge,
+    desired_phases,
+    locked_pattern,
+    phase_differences,
+    phases_from_states,
+    steady_state,
+)
 from .cpg import CpgNetwork
 from .errors import OscillatorError
 from .graph import chain, ring, star
@@ -34,7 +48,13 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--dt", type=float, default=0.01, help="s")
     ap.add_argument("--method", choices=("euler", "rk4"), default="euler")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=0, help="random start (>= 0)")
+    ap.add_argument(
+        "--start",
+        choices=("near", "random"),
+        default="near",
+        help="near the wanted phase pattern (default) or uniformly random phases",
+    )
     ap.add_argument("--plot", default=None, help="write the four-panel PNG here")
     return ap
 
@@ -49,7 +69,35 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
 
 
+#: Largest state history the demo keeps (bytes): 1 GiB.
+MAX_HISTORY_BYTES = 1 << 30
+
+
+def _check(a: argparse.Namespace) -> None:
+    smallest = {"chain": 2, "ring": 3, "star": 2}[a.graph]
+    if a.n < smallest:
+        raise OscillatorError(f"-n {a.n}: a {a.graph} needs at least {smallest} oscillators")
+    if a.seed < 0:
+        raise OscillatorError(f"--seed {a.seed}: a seed must be >= 0")
+    for name, v in (("--seconds", a.seconds), ("--dt", a.dt)):
+        if not (np.isfinite(v) and v > 0):
+            raise OscillatorError(f"{name} {v}: must be a finite number > 0")
+    for name, v in (("--omega", a.omega), ("--amplitude", a.amplitude), ("--offset", a.offset),
+                    ("--weight", a.weight)):
+        if not np.isfinite(v):
+            raise OscillatorError(f"{name} {v}: must be finite")
+    steps = a.seconds / a.dt
+    need = (steps + 1) * 5 * a.n * 8 * 2  # states and outputs, float64
+    if need > MAX_HISTORY_BYTES:
+        raise OscillatorError(
+            f"--seconds {a.seconds:g} at --dt {a.dt:g} for {a.n} oscillators would keep "
+            f"{need / 2**30:.3g} GiB of history (limit {MAX_HISTORY_BYTES / 2**30:g} GiB); "
+            f"shorten the run or raise --dt"
+        )
+
+
 def _run(a: argparse.Namespace) -> int:
+    _check(a)
     bias = 2 * np.pi / a.n if a.bias is None else a.bias
     if a.graph == "chain":
         g = chain(a.n, a.weight, bias)
@@ -60,8 +108,13 @@ def _run(a: argparse.Namespace) -> int:
     net = CpgNetwork(g)
     p = net.parameters(a.omega, a.amplitude, a.offset, a_r=a.gain, a_x=a.gain)
     sim = net.simulator(dt=a.dt, method=a.method)
+    rng = np.random.default_rng(a.seed)
+    x0 = net.random_state(rng)
+    if a.start == "near":
+        phi = desired_phases(net, p) + rng.uniform(-0.5, 0.5, net.n)
+        x0[0::5] = phi  # state layout: phi, r, dr, x, dx per oscillator
     tr = sim.run(
-        net.random_state(np.random.default_rng(a.seed)),
+        x0,
         p,
         int(round(a.seconds / a.dt)),
         states=True,
@@ -81,15 +134,21 @@ def _run(a: argparse.Namespace) -> int:
     for (i, j), m, d, sd in zip(pairs, lock.mean, desired, lock.circular_sd, strict=True):
         print(
             f"  phi_{g.nodes[j]} - phi_{g.nodes[i]}: {m:+.4f} rad (desired {d:+.4f}, "
-            f"circular SD {sd:.1e})"
+            f"circular SD {abs(sd):.1e})"
         )
     print(f"cycles to converge within 0.1 rad: {conv.cycles:.2f}")
+    pattern = locked_pattern(lock, desired)
+    print(f"pattern: {pattern.describe()}")
     if a.plot:
         import matplotlib
 
         matplotlib.use("Agg")
         from .analysis import plot_cpg_run
 
-        plot_cpg_run(net, tr.t, tr.y, title=f"{a.graph}, N = {net.n}").savefig(a.plot, dpi=120)
+        fig = plot_cpg_run(
+            net, tr.t, tr.y, title=f"{a.graph}, N = {net.n}, {a.start} start, seed {a.seed}",
+            pairs=pairs, desired=desired,
+        )
+        fig.savefig(a.plot, dpi=120)
         print(f"wrote {a.plot}")
     return 0

@@ -21,6 +21,7 @@ from .locking import (
     kuramoto_order,
     phase_differences,
 )
+from .patterns import LockedPattern, locked_pattern, loop_basis
 from .phase import (
     PhaseData,
     circular_mean,
@@ -36,6 +37,7 @@ from .steady import SteadyState, estimate_period, steady_state
 
 __all__ = [
     "ClosedFormComparison",
+    "LockedPattern",
     "Convergence",
     "PeriodicOrbit",
     "PerturbationResponse",
@@ -50,6 +52,8 @@ __all__ = [
     "desired_phases",
     "estimate_period",
     "kuramoto_order",
+    "locked_pattern",
+    "loop_basis",
     "peak_times",
     "periodic_orbit",
     "perturbation_response",
