@@ -60,12 +60,25 @@ class Timing:
 
 @dataclass(frozen=True)
 class Outputs:
-    """What to write. ``folder=None`` means ``runs/<timestamp>``; ``write=False`` nothing."""
+    """What to write. ``folder=None`` means ``runs/<timestamp>``; ``write=False`` nothing.
+
+    ``plot_window``: ``(start, end)`` (s) of the time-series plots (default the whole run).
+    """
 
     folder: str | None = None
     plot: bool = True
     video: bool = False
     write: bool = True
+    plot_window: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        w = self.plot_window
+        if w is not None and not (
+            len(w) == 2 and all(math.isfinite(v) for v in w) and 0 <= w[0] < w[1]
+        ):
+            raise ScenarioError(
+                f"plot window must be (start, end) s with 0 <= start < end, got {w}"
+            )
 
 
 @dataclass(frozen=True)
@@ -191,7 +204,7 @@ def build_master(cfg: RunConfig):
 
 
 def _phase_errors(res, info: dict) -> dict:
-    from oscillators.analysis import phase_differences, phases_from_states
+    from oscillators.analysis import locked_pattern, phase_differences, phases_from_states
 
     names = info["modules"]
     t = res[f"{names[0]}.pr"][0]
@@ -199,6 +212,7 @@ def _phase_errors(res, info: dict) -> dict:
     lock = phase_differences(phases_from_states(t, phi), info["pairs"], info["desired_lags"])
     sel = (t >= lock.window[0]) & (t <= lock.window[1])
     dev = np.abs(np.angle(np.exp(1j * (lock.differences[sel] - np.asarray(info["desired_lags"])))))
+    pattern = locked_pattern(lock)
     return {
         "pairs": [[names[i], names[j]] for i, j in info["pairs"]],
         "window_s": list(lock.window),
@@ -206,6 +220,7 @@ def _phase_errors(res, info: dict) -> dict:
         "max_abs_error_rad": float(dev.max()),
         "per_pair_mean_error_rad": np.abs(lock.error).tolist(),
         "per_pair_sd_rad": lock.circular_sd.tolist(),
+        "pattern": {**pattern.as_dict(), "description": pattern.describe()},
     }
 
 
@@ -220,12 +235,16 @@ def _link_totals(links: dict) -> dict:
 
 def summarise(res, info: dict, cfg: RunConfig, wall: float) -> dict:
     """Distance (m), speed (cm/s), phase-lag errors (rad), link statistics, timing."""
+    from .trajectory import path_metrics
+
     t, pos = res["plant.position"]
     d = pos[-1, :2] - pos[0, :2]
     dist = float(np.hypot(*d))
+    path = path_metrics(t, pos, res["plant.heading"][1][:, 0])
     out = {
         "distance_m": dist,
         "speed_cm_s": 100 * dist / cfg.duration,
+        "path": path.as_dict(),
         "final_position_m": pos[-1].tolist(),
         "upright_at_end": bool(res["plant.upright"][1][-1, 0] > 0.5),
         "wall_time_s": wall,

@@ -128,14 +128,16 @@ class Gait:
         )
 
 
-#: Default gaits (module order of the morphology). The Y-bot gait was found by a random +
-#: local search on the real Exudyn plant; see docs/cosim.md.
+#: Default gaits (module order of the morphology). The Y-bot gait is mirror-symmetric (both
+#: heads alike) and was found by ``examples/53_search_straight_ybot.py`` under the 0.2 contact
+#: with the run command's settings (50 ms delay, seeded random initial phases): 92.5 cm in
+#: 20 s, lateral drift 0.4 % of the distance, heading drift 0.01 rad. See docs/cosim.md.
 DEFAULT_GAITS: dict[str, Gait] = {
     "ybot": Gait(
-        frequency=1.5,
-        amplitude=(0.121, 0.777, 0.39, 0.75),
-        offset=(-0.225, 0.023, 0.272, 0.177),
-        phase=(0.0, -5.039, -0.524, -1.591),
+        frequency=2.0,
+        amplitude=(0.488, 0.488, 0.817, 0.313),
+        offset=(-0.213, -0.213, 0.5, -0.5),
+        phase=(0.0, 0.0, -1.316, -2.795),
     ),
 }
 

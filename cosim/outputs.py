@@ -13,28 +13,38 @@ from .result import atomic_write_text, dump_json
 __all__ = ["write_outputs"]
 
 
+def _held(t_to: np.ndarray, t_from: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Resample a signal onto ``t_to`` by zero-order hold (the last sample at or before)."""
+    if t_from.shape == t_to.shape and np.array_equal(t_from, t_to):
+        return values
+    k = np.searchsorted(t_from, t_to + 1e-12, side="right") - 1
+    return values[np.clip(k, 0, len(t_from) - 1)]
+
+
 def _table(res, info: dict) -> tuple[list[str], np.ndarray]:
+    """One table on the plant's time base; signals of other rates are held (multi-rate runs)."""
     names = info["modules"]
     t, q = res["plant.q"]
     cols, head = [t], ["t_s"]
     for k, n in enumerate(names):
         cols.append(q[:, k])
         head.append(f"q_{n}_rad")
+
+    def add(address: str, column: int, label: str) -> None:
+        ts, v = res[address]
+        cols.append(_held(t, ts, v[:, column]))
+        head.append(label)
+
     for n in names:
-        key = f"{n}.theta"
-        if key in res.signals:
-            cols.append(res[key][1][:, 0])
-            head.append(f"theta_{n}_rad")
-            cols.append(res[f"{n}.pr"][1][:, 0])
-            head.append(f"phi_{n}_rad")
+        if f"{n}.theta" in res.signals:
+            add(f"{n}.theta", 0, f"theta_{n}_rad")
+            add(f"{n}.pr", 0, f"phi_{n}_rad")
     if "controller.u" in res.signals:
-        u = res["controller.u"][1]
         for k, n in enumerate(names):
-            cols.append(u[:, k])
-            head.append(f"u_{n}_rad")
-    pos = res["plant.position"][1]
-    cols += [pos[:, 0], pos[:, 1], pos[:, 2], res["plant.heading"][1][:, 0]]
-    head += ["x_m", "y_m", "z_m", "heading_rad"]
+            add("controller.u", k, f"u_{n}_rad")
+    for k, axis in enumerate("xyz"):
+        add("plant.position", k, f"{axis}_m")
+    add("plant.heading", 0, "heading_rad")
     return head, np.column_stack(cols)
 
 
@@ -49,7 +59,7 @@ def write_outputs(folder: Path, res, info: dict, summary: dict, cfg) -> dict[str
     files["csv"] = str(atomic_write_text(folder / "timeseries.csv", buf.getvalue()))
     files["npz"] = str(res.save_npz(folder / "timeseries.npz"))
     if cfg.outputs.plot:
-        files.update(_plots(folder, head, table, info))
+        files.update(_plots(folder, head, table, info, cfg.outputs.plot_window))
     if cfg.outputs.video:
         files["video"] = str(_video(folder, table, head))
     summary["files"] = files
@@ -58,7 +68,13 @@ def write_outputs(folder: Path, res, info: dict, summary: dict, cfg) -> dict[str
     return files
 
 
-def _plots(folder: Path, head: list[str], table: np.ndarray, info: dict) -> dict[str, str]:
+def _plots(
+    folder: Path,
+    head: list[str],
+    table: np.ndarray,
+    info: dict,
+    window: tuple[float, float] | None = None,
+) -> dict[str, str]:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -66,33 +82,53 @@ def _plots(folder: Path, head: list[str], table: np.ndarray, info: dict) -> dict
 
     col = {h: k for k, h in enumerate(head)}
     t = table[:, 0]
+    sel = np.ones(len(t), bool) if window is None else (t >= window[0]) & (t <= window[1])
     names = info["modules"]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     out = {}
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for n in names:
-        ax.plot(t, table[:, col[f"q_{n}_rad"]], label=f"q {n}")
-        if f"theta_{n}_rad" in col:
-            ax.plot(t, table[:, col[f"theta_{n}_rad"]], "--", lw=0.8, label=f"set-point {n}")
-    ax.set(xlabel="time (s)", ylabel="joint angle (rad)", title="Joint angles")
-    ax.legend(fontsize=7, ncol=2)
+    span = "" if window is None else f", {window[0]:g}-{window[1]:g} s"
+    # joints: one panel per joint, measurement solid and set-point dashed in the same colour
+    fig, axes = plt.subplots(
+        len(names), 1, figsize=(9, 1.3 + 1.5 * len(names)), sharex=True, squeeze=False
+    )
+    for k, n in enumerate(names):
+        ax, c = axes[k, 0], colours[k % len(colours)]
+        ax.plot(t[sel], table[sel, col[f"q_{n}_rad"]], color=c, lw=1.0, label="measured q")
+        ref = f"theta_{n}_rad" if f"theta_{n}_rad" in col else f"u_{n}_rad"
+        if ref in col:
+            ax.plot(t[sel], table[sel, col[ref]], "--", color=c, lw=0.9, label="set-point")
+        ax.set_ylabel(f"{n}\n(rad)")
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(f"Joint angles: measured and set-point{span}")
+    axes[0, 0].legend(loc="lower left", bbox_to_anchor=(0.0, 1.12), ncol=2, frameon=False)
+    axes[-1, 0].set_xlabel("time (s)")
     out["plot_joints"] = _save(fig, folder / "joints.png")
     if "pairs" in info:
-        fig, ax = plt.subplots(figsize=(8, 4))
-        for (i, j), want in zip(info["pairs"], info["desired_lags"], strict=True):
-            d = table[:, col[f"phi_{names[j]}_rad"]] - table[:, col[f"phi_{names[i]}_rad"]]
+        fig, ax = plt.subplots(figsize=(9, 4))
+        for k, ((i, j), want) in enumerate(zip(info["pairs"], info["desired_lags"], strict=True)):
+            d = table[sel, col[f"phi_{names[j]}_rad"]] - table[sel, col[f"phi_{names[i]}_rad"]]
             err = np.angle(np.exp(1j * (d - want)))
-            ax.plot(t, err, label=f"{names[i]}-{names[j]}")
-        ax.set(xlabel="time (s)", ylabel="phase-lag error (rad)", title="Phase differences")
+            err[np.abs(np.diff(err, prepend=err[:1])) > np.pi] = np.nan  # no line across a wrap
+            ax.plot(t[sel], err, color=colours[k % len(colours)], label=f"{names[j]} - {names[i]}")
+        ax.set(
+            xlabel="time (s)",
+            ylabel="phase-lag error (rad)",
+            title=f"Phase-lag errors: (phi_j - phi_i) - desired{span}",
+            ylim=(-np.pi, np.pi),
+        )
         ax.axhline(0, color="k", lw=0.5)
-        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, title="pair")
         out["plot_phases"] = _save(fig, folder / "phases.png")
-    fig, ax = plt.subplots(figsize=(5, 5))
-    ax.plot(table[:, col["x_m"]], table[:, col["y_m"]])
-    ax.plot(table[0, col["x_m"]], table[0, col["y_m"]], "go", label="start")
-    ax.plot(table[-1, col["x_m"]], table[-1, col["y_m"]], "rs", label="end")
-    ax.set(xlabel="x (m)", ylabel="y (m)", title="Marker trajectory on the floor")
-    ax.axis("equal")
-    ax.legend()
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    x, y = 100 * table[:, col["x_m"]], 100 * table[:, col["y_m"]]
+    ax.plot(x, y, label="marker track")
+    ax.plot(x[0], y[0], "go", label="start")
+    ax.plot(x[-1], y[-1], "rs", label="end")
+    ax.set(xlabel="x (cm)", ylabel="y (cm)", title="Marker track on the floor")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     out["plot_trajectory"] = _save(fig, folder / "trajectory.png")
     return out
 

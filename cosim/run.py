@@ -42,6 +42,16 @@ def _probability(text: str) -> float:
     return v
 
 
+def _window(text: str) -> tuple[float, float]:
+    start, sep, end = text.partition(":")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"invalid window {text!r}; give START:END, e.g. 15s:20s")
+    a, b = _duration(start), _duration(end)
+    if not a < b:
+        raise argparse.ArgumentTypeError(f"invalid window {text!r}: START must be before END")
+    return (a, b)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m cosim.run``."""
     p = argparse.ArgumentParser(
@@ -81,6 +91,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--video", action="store_true", default=None, help="write an animated top view (GIF)"
     )
+    p.add_argument(
+        "--control-step", type=_duration, help="step of the module controllers (default 10ms)"
+    )
+    p.add_argument("--plant-step", type=_duration, help="macro step of the plant (default 10ms)")
+    p.add_argument(
+        "--initial-phases",
+        choices=("random", "zero"),
+        help="CPG start: seeded random phases (default) or all zero",
+    )
+    p.add_argument(
+        "--plot-window",
+        type=_window,
+        metavar="START:END",
+        help="time window of the time-series plots, e.g. 15s:20s (default the whole run)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -102,6 +127,11 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     changes = {k: v for k, v in changes.items() if v is not None}
     if changes:
         link = replace(link, **changes)
+    timing = {
+        k: getattr(args, k) for k in ("control_step", "plant_step") if getattr(args, k) is not None
+    }
+    if timing:
+        cfg = replace(cfg, timing=replace(cfg.timing, **timing))
     if link.period is None:
         link = replace(link, period=cfg.timing.control_step)
     link = LinkSettings(**{f: getattr(link, f) for f in link.__dataclass_fields__})
@@ -110,9 +140,10 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
         folder=args.out if args.out is not None else out.folder,
         plot=out.plot if args.plot is None else args.plot,
         video=out.video if args.video is None else args.video,
+        plot_window=out.plot_window if args.plot_window is None else args.plot_window,
     )
     kw = {"link": link, "outputs": out}
-    for name in ("duration", "controller", "cof", "seed"):
+    for name in ("duration", "controller", "cof", "seed", "initial_phases"):
         if getattr(args, name) is not None:
             kw[name] = getattr(args, name)
     if args.params is not None:
@@ -136,8 +167,13 @@ def format_summary(summary: dict) -> str:
         f"links: period {_seconds(ln['period'])} s, delay {_seconds(ln['delay'])} s, "
         f"jitter {_seconds(ln['jitter'])} s, "
         f"loss {ln['loss']}, policy {ln['policy']}",
-        f"distance {100 * r['distance_m']:.1f} cm, speed {r['speed_cm_s']:.2f} cm/s, "
+        f"net displacement {100 * r['distance_m']:.1f} cm, speed {r['speed_cm_s']:.2f} cm/s, "
         f"{'upright' if r['upright_at_end'] else 'FLIPPED'} at the end",
+        f"path {100 * r['path']['path_length_m']:.1f} cm, speed along the heading "
+        f"{r['path']['speed_along_heading_cm_s']:.2f} cm/s, lateral drift "
+        f"{100 * r['path']['lateral_drift_m']:.1f} cm "
+        f"({100 * r['path']['lateral_drift_ratio']:.0f} % of the distance), heading drift "
+        f"{r['path']['heading_drift_rad']:+.2f} rad",
     ]
     if "phase_lag" in r:
         pl = r["phase_lag"]
@@ -145,6 +181,8 @@ def format_summary(summary: dict) -> str:
             f"phase-lag error over {pl['window_s'][0]:.1f}-{pl['window_s'][1]:.1f} s: mean "
             f"{pl['mean_abs_error_rad']:.3f} rad, max {pl['max_abs_error_rad']:.3f} rad"
         )
+        if "pattern" in pl:
+            lines.append(f"phase pattern: {pl['pattern']['description']}")
     lk = r["links"]
     lines.append(
         f"messages: {lk['sent']} sent, {lk['delivered']} delivered, {lk['lost']} lost "
