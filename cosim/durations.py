@@ -10,7 +10,7 @@ from .errors import DurationError
 __all__ = ["ACCEPTED_FORMS", "parse_duration", "to_ticks"]
 
 _UNITS = {"us": 1e-6, "ms": 1e-3, "s": 1.0, "min": 60.0, "h": 3600.0}
-_PATTERN = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(us|ms|s|min|h)\s*$")
+_PATTERN = re.compile(r"^\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(us|ms|s|min|h)\s*$")
 ACCEPTED_FORMS = "a number followed by a unit: 250us, 50ms, 0.05s, 2min, 1h (no sign)"
 
 
@@ -46,6 +46,12 @@ def parse_duration(text: str | float | int, what: str = "duration") -> float:
                 f"{what}: cannot read {text!r} as a duration; accepted forms: {ACCEPTED_FORMS}"
             )
         value = float(m.group(1)) * _UNITS[m.group(2)]
+        if value < 0 or m.group(1).startswith("-"):
+            raise DurationError(f"{what}: a duration cannot be negative, got {text!r}")
+        if value == 0 and any(c in "123456789" for c in m.group(1).split("e")[0].split("E")[0]):
+            raise DurationError(
+                f"{what}: {text!r} is too small to represent (it would round to 0 s)"
+            )
     if not math.isfinite(value) or value < 0:
         raise DurationError(f"{what}: duration must be finite and >= 0 s, got {text!r}")
     return value

@@ -8,8 +8,9 @@ files: build (robot, controller components, links, plant) -> simulate -> summari
 from __future__ import annotations
 
 import math
+import os
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from datetime import datetime
 from pathlib import Path
 
@@ -56,6 +57,14 @@ class Timing:
     tick: float = 0.001
     control_step: float = 0.01
     plant_step: float = 0.01
+
+    def __post_init__(self) -> None:
+        for name in ("tick", "control_step", "plant_step"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not (
+                math.isfinite(v) and v > 0
+            ):
+                raise ScenarioError(f"timing {name} must be a finite duration > 0 s, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -135,6 +144,10 @@ class RunConfig:
             )
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise ScenarioError(f"duration must be > 0 s, got {self.duration!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ScenarioError(f"seed must be an integer >= 0, got {self.seed!r}")
+        if not (isinstance(self.cof, int | float) and math.isfinite(self.cof) and self.cof >= 0):
+            raise ScenarioError(f"cof must be a finite number >= 0, got {self.cof!r}")
 
     def as_dict(self) -> dict:
         """Every setting as plain data (for the JSON summary)."""
@@ -257,6 +270,73 @@ def summarise(res, info: dict, cfg: RunConfig, wall: float) -> dict:
     return out
 
 
+def preflight(cfg: RunConfig) -> None:
+    """Checks that need the whole configuration, made before anything is built or written.
+
+    Raises
+    ------
+    ScenarioError
+        A link delay that is not shorter than the run (no message would arrive); an output
+        folder that cannot be created or written (a path through a file, an existing file, a
+        read-only place).
+    """
+    from .durations import parse_duration
+
+    delay = parse_duration(cfg.link.delay, "link delay")
+    if delay >= cfg.duration:
+        raise ScenarioError(
+            f"link delay {delay:g} s is not shorter than the run ({cfg.duration:g} s): no "
+            f"message would arrive; shorten the delay or lengthen --duration"
+        )
+    if cfg.outputs.write and cfg.outputs.folder is not None:
+        check_output_folder(Path(cfg.outputs.folder))
+
+
+def check_output_folder(folder: Path, what: str = "--out") -> None:
+    """Refuse an output folder that cannot be created or written, naming why."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise ScenarioError(f"{what} {str(folder)!r} is an existing file, not a folder")
+    probe = folder
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise ScenarioError(f"{what} {str(folder)!r}: {str(probe)!r} is a file, not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ScenarioError(f"{what} {str(folder)!r}: {str(probe)!r} is not writable")
+
+
+#: Share of the available memory that the recorded signals of one run may take.
+MEMORY_SHARE = 0.5
+
+
+def check_memory(cfg: RunConfig, m: Master) -> None:
+    """Refuse a run whose recorded signals would not fit in memory, with the figure."""
+    need = m.recording_bytes(cfg.duration)
+    avail = _available_memory()
+    if avail is not None and need > MEMORY_SHARE * avail:
+        m.close()
+        raise ScenarioError(
+            f"duration {cfg.duration:g} s would record {need / 2**30:.3g} GiB of signals, more "
+            f"than {MEMORY_SHARE:.0%} of the {avail / 2**30:.3g} GiB of memory available; "
+            f"shorten --duration"
+        )
+
+
+def _available_memory() -> int | None:
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
 def _out_folder(cfg: RunConfig) -> Path:
     if cfg.outputs.folder is not None:
         folder = Path(cfg.outputs.folder)
@@ -267,7 +347,12 @@ def _out_folder(cfg: RunConfig) -> Path:
         if not ignore.exists():  # keep default run folders out of version control
             ignore.write_text("# written by cosim.run: run outputs are not versioned\n*\n")
         folder = runs / datetime.now().strftime("%Y%m%d-%H%M%S-%f")
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ScenarioError(
+            f"--out {str(folder)!r}: cannot create the folder ({e.strerror or e})"
+        ) from e
     return folder
 
 
@@ -288,11 +373,20 @@ def run_experiment(cfg: RunConfig, progress: bool | None = None) -> dict:
     """
     from .outputs import write_outputs
 
-    if cfg.outputs.video:
-        cfg = replace(cfg, outputs=replace(cfg.outputs, video=True))
+    preflight(cfg)
     m, info = build_master(cfg)
+    check_memory(cfg, m)
+    existed = cfg.outputs.folder is not None and Path(cfg.outputs.folder).exists()
+    folder = _out_folder(cfg) if cfg.outputs.write else None
+    created = folder is not None and not existed
     w0 = time.perf_counter()
-    res = m.run(cfg.duration, progress=cfg.duration > 5 if progress is None else progress)
+    try:
+        res = m.run(cfg.duration, progress=cfg.duration > 5 if progress is None else progress)
+    except BaseException:
+        if created and folder is not None and not any(folder.iterdir()):
+            folder.rmdir()  # nothing was written: leave no empty folder behind
+        m.close()
+        raise
     wall = time.perf_counter() - w0
     summary = {
         "settings": cfg.as_dict(),
@@ -303,8 +397,7 @@ def run_experiment(cfg: RunConfig, progress: bool | None = None) -> dict:
     plant_sim = getattr(m.components.get("plant"), "sim", None)
     if plant_sim is not None:  # the Exudyn solver's work, incl. recovered failures
         summary["results"]["plant_solver"] = plant_sim.solver_statistics()
-    if cfg.outputs.write:
-        folder = _out_folder(cfg)
+    if folder is not None:
         summary["files"] = write_outputs(folder, res, info, summary, cfg)
     m.close()
     return summary

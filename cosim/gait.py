@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from loco_io import read_text
 from oscillators import CpgNetwork, from_connection_graph
 
 from .errors import ScenarioError
@@ -56,12 +57,25 @@ class Gait:
                 f"gait: amplitude, offset and phase need one value per module; got lengths "
                 f"{n}, {len(self.offset)}, {len(self.phase)}"
             )
-        if not (math.isfinite(self.frequency) and self.frequency > 0):
+        for name in ("amplitude", "offset", "phase"):
+            for k, v in enumerate(getattr(self, name)):
+                if not _is_number(v) or not math.isfinite(v):
+                    raise ScenarioError(f"gait: {name}[{k}] must be a finite number, got {v!r}")
+        for name in ("frequency", "weight", "a_r", "a_x"):
+            v = getattr(self, name)
+            if not _is_number(v) or not math.isfinite(v):
+                raise ScenarioError(f"gait: {name} must be a finite number, got {v!r}")
+        if self.frequency <= 0:
             raise ScenarioError(f"gait: frequency must be > 0 Hz, got {self.frequency!r}")
         if any(a < 0 for a in self.amplitude):
             raise ScenarioError(f"gait: amplitudes must be >= 0 rad, got {self.amplitude}")
         if self.weight < 0:
             raise ScenarioError(f"gait: weight must be >= 0 1/s, got {self.weight}")
+        for name in ("a_r", "a_x"):
+            if getattr(self, name) <= 0:
+                raise ScenarioError(
+                    f"gait: {name} must be > 0 1/s (convergence gain), got {getattr(self, name)}"
+                )
 
     @property
     def omega(self) -> float:
@@ -109,23 +123,37 @@ class Gait:
         amp = data["amplitude"]
         n = len(amp) if isinstance(amp, Sequence) else None
 
+        def num(key: str, v) -> float:
+            if not _is_number(v):
+                raise ScenarioError(f"{where}: gait {key} must be a number, got {v!r}")
+            return float(v)
+
         def vec(key: str, default: float) -> tuple[float, ...]:
             v = data.get(key, default)
-            if isinstance(v, Sequence):
-                return tuple(float(x) for x in v)
+            if isinstance(v, Sequence) and not isinstance(v, str):
+                return tuple(num(f"{key}[{k}]", x) for k, x in enumerate(v))
             if n is None:
                 raise ScenarioError(f"{where}: give 'amplitude' as a list (one per module)")
-            return (float(v),) * n
+            return (num(key, v),) * n
 
-        return cls(
-            frequency=float(data["frequency"]),
-            amplitude=vec("amplitude", 0.0),
-            offset=vec("offset", 0.0),
-            phase=vec("phase", 0.0),
-            weight=float(data.get("weight", 5.0)),
-            a_r=float(data.get("a_r", 20.0)),
-            a_x=float(data.get("a_x", 20.0)),
-        )
+        try:
+            return cls(
+                frequency=num("frequency", data["frequency"]),
+                amplitude=vec("amplitude", 0.0),
+                offset=vec("offset", 0.0),
+                phase=vec("phase", 0.0),
+                weight=num("weight", data.get("weight", 5.0)),
+                a_r=num("a_r", data.get("a_r", 20.0)),
+                a_x=num("a_x", data.get("a_x", 20.0)),
+            )
+        except ScenarioError as e:
+            if str(e).startswith(where):
+                raise
+            raise ScenarioError(f"{where}: {e}") from e
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
 
 
 #: Default gaits (module order of the morphology). The Y-bot gait is mirror-symmetric (both
@@ -161,10 +189,7 @@ def default_gait(morphology_name: str, n_modules: int) -> Gait:
 def load_gait(path: str | Path) -> Gait:
     """Read a gait from a TOML or JSON file (``[gait]`` table or top-level keys)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ScenarioError(f"--params {str(path)!r}: cannot read the file ({e})") from e
+    text = read_text(path, "--params", ScenarioError)
     try:
         data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
     except (ValueError, tomllib.TOMLDecodeError) as e:

@@ -99,6 +99,23 @@ class Master:
         self._ready = False
         return self
 
+    def recording_bytes(self, duration: float) -> int:
+        """Memory (bytes) the recorded signals of a run of ``duration`` (s) will take.
+
+        Each sample is kept as a small array in a list while running and copied into one array
+        at the end: about ``2 x (8 x size + 160)`` bytes per sample.
+        """
+        total = 0
+        for address in self.recorded:
+            problems: list[str] = []
+            port = self._port(address, "output", "record", problems)
+            if port is None:
+                continue
+            comp = self.components[split_address(address)[0]]
+            samples = duration / comp.step + 1
+            total += int(2 * samples * (8 * int(np.prod(port.shape)) + 160))
+        return total
+
     # ------------------------------------------------------------------ validation
     def validate(self) -> None:
         """Check the whole graph; raise :class:`GraphValidationError` listing every problem."""

@@ -11,6 +11,8 @@ import sys
 from collections.abc import Sequence
 from dataclasses import replace
 
+from loco_io import ArgumentParser
+
 from .durations import ACCEPTED_FORMS, parse_duration
 from .errors import CosimError
 from .experiment import CONTROLLERS, Outputs, RunConfig, run_experiment
@@ -23,8 +25,10 @@ __all__ = ["build_parser", "config_from_args", "format_summary", "main"]
 
 def _duration(text: str) -> float:
     try:
-        return parse_duration(text)
+        return parse_duration(text, "value")
     except CosimError as e:
+        if "negative" in str(e) or "too small" in str(e):
+            raise argparse.ArgumentTypeError(str(e).removeprefix("value: ")) from e
         raise argparse.ArgumentTypeError(
             f"invalid duration {text!r}; accepted forms: {ACCEPTED_FORMS}"
         ) from e
@@ -54,7 +58,7 @@ def _window(text: str) -> tuple[float, float]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m cosim.run``."""
-    p = argparse.ArgumentParser(
+    p = ArgumentParser(
         prog="python -m cosim.run",
         description="Co-simulate a modular robot with a distributed CPG over lossy, delayed "
         "links on the Exudyn plant, and write time series, a JSON summary and plots.",

@@ -23,6 +23,8 @@ import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 
+from loco_io import read_text
+
 from .durations import parse_duration
 from .errors import CosimError, ScenarioError
 from .experiment import Outputs, RunConfig, Timing
@@ -41,10 +43,7 @@ _TABLES = {
 
 
 def _read(path: Path) -> dict:
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ScenarioError(f"scenario {str(path)!r}: cannot read the file ({e})") from e
+    text = read_text(path, "scenario", ScenarioError)
     try:
         if path.suffix in (".yaml", ".yml"):
             import yaml

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from loco_io import read_text
 from multibody._geometry import obb_overlap
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import make_part_type
@@ -69,9 +70,8 @@ def load_morphology(name_or_path: str | Path) -> Morphology:
 def _read(name_or_path: str | Path) -> tuple[str, str, bool]:
     p = Path(name_or_path)
     if p.suffix.lower() in {".toml", ".yaml", ".yml"} or p.exists():
-        if not p.is_file():
-            raise MorphologyError(f"morphology file {str(p)!r} does not exist")
-        return p.read_text(encoding="utf-8"), str(p), p.suffix.lower() in {".yaml", ".yml"}
+        text = read_text(p, "morphology file", MorphologyError)
+        return text, str(p), p.suffix.lower() in {".yaml", ".yml"}
     name = str(name_or_path)
     res = resources.files("multibody") / "morphologies" / f"{name}.toml"
     if not res.is_file():

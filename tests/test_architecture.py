@@ -6,13 +6,15 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("oscillators", "multibody", "cosim", "identification", "hardware")
+PACKAGES = ("loco_io", "oscillators", "multibody", "cosim", "identification", "hardware")
+# loco_io is the foundation every package may use; it imports none of them
 ALLOWED = {
-    "oscillators": set(),
-    "multibody": set(),
-    "identification": set(),
-    "hardware": {"identification"},
-    "cosim": {"oscillators", "multibody", "identification", "hardware"},
+    "loco_io": set(),
+    "oscillators": {"loco_io"},
+    "multibody": {"loco_io"},
+    "identification": {"loco_io"},
+    "hardware": {"identification", "loco_io"},
+    "cosim": {"oscillators", "multibody", "identification", "hardware", "loco_io"},
 }
 
 

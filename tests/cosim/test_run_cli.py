@@ -29,12 +29,22 @@ def test_durations_accepted(text, seconds):
     assert parse_duration(text) == pytest.approx(seconds, rel=1e-12)
 
 
-@pytest.mark.parametrize("text", ["50", "5 sec", "-5ms", "ms", "1.2.3s", "", "50mss", "inf s"])
+@pytest.mark.parametrize("text", ["50", "5 sec", "ms", "1.2.3s", "", "50mss", "inf s"])
 def test_malformed_durations_list_accepted_forms(text):
     with pytest.raises(DurationError) as info:
         parse_duration(text, "--delay")
     assert "--delay" in str(info.value)
     assert "50ms" in str(info.value) and "2min" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [("-5ms", "cannot be negative"), ("1e-400s", "too small"), ("-0.1s", "cannot be negative")],
+)
+def test_negative_and_underflowing_durations_say_so(text, needle):
+    with pytest.raises(DurationError, match=needle) as info:
+        parse_duration(text, "--delay")
+    assert "--delay" in str(info.value)
 
 
 def test_cli_rejects_bad_values_with_clear_errors(capsys):
