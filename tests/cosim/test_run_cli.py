@@ -282,7 +282,7 @@ def test_params_file_sets_the_gait(tmp_path, capsys):
         assert needle in err and "gait.toml" in err
     with pytest.raises(SystemExit):
         main(["ybot", "--params", str(tmp_path / "missing.toml"), "--quiet"])
-    assert "cannot read" in capsys.readouterr().err
+    assert "no such file" in capsys.readouterr().err
     gait.write_text("frequency = 1.0\namplitude = [0.1, 0.2]\n")  # the Y-bot has 4 modules
     with pytest.raises(SystemExit):
         main(["ybot", "--params", str(gait), "--quiet", "--duration", "0.1s", "--no-plot"])
