@@ -13,7 +13,39 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from multibody.errors import MorphologyError
+from multibody.errors import MorphologyError, SettingsError
+
+#: Lower bounds of part parameters: (bound, strictly above, unit).
+_PART_RANGES = {
+    "edge": (0.0, True, "m"),
+    "mass": (0.0, True, "kg"),
+    "length": (0.0, True, "m"),
+    "lever_length": (0.0, False, "m"),
+    "width": (0.0, True, "m"),
+    "height": (0.0, True, "m"),
+    "servo_side_fraction": (0.0, True, ""),
+    "body_fraction": (0.0, True, ""),
+}
+_FRACTIONS = {"servo_side_fraction", "body_fraction"}
+_SERVO_RANGES = {
+    "max_torque": (0.0, True, "N m"),
+    "no_load_speed": (0.0, True, "rad/s"),
+    "stiffness": (0.0, True, "N m/rad"),
+    "damping": (0.0, False, "N m s/rad"),
+    "dead_band": (0.0, False, "rad"),
+    "q_min": (None, False, "rad"),
+    "q_max": (None, False, "rad"),
+}
+
+
+def _check_value(what, value, low, strict, unit, error, source: str = "") -> None:
+    """A finite number, above ``low`` (strictly if ``strict``) when ``low`` is given."""
+    prefix = f"{source}: " if source else ""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise error(f"{prefix}{what} = {value!r} must be a finite number")
+    if low is not None and (value <= low if strict else value < low):
+        sign = ">" if strict else ">="
+        raise error(f"{prefix}{what} = {value!r} must be {sign} {low:g} {unit}".rstrip())
 
 
 @dataclass(frozen=True)
@@ -46,6 +78,15 @@ class ServoSpec:
     dead_band: float
     q_min: float
     q_max: float
+
+    def __post_init__(self) -> None:
+        for key, (low, strict, unit) in _SERVO_RANGES.items():
+            _check_value(f"servo {key}", getattr(self, key), low, strict, unit, SettingsError)
+        if not self.q_min < self.q_max:
+            raise SettingsError(
+                f"servo range needs q_min < q_max, got q_min = {self.q_min!r}, "
+                f"q_max = {self.q_max!r} rad"
+            )
 
 
 #: Futaba S3003 at 4.8 V: 0.31 N m, 0.23 s / 60 deg; range +-90 deg (thesis).
@@ -402,8 +443,24 @@ def make_part_type(type_name: str, overrides: dict, source: str) -> PartType:
         raise MorphologyError(
             f"{source}: unknown module type {type_name!r}; known types: {sorted(FACTORIES)}"
         )
+    if not isinstance(overrides, dict):
+        raise MorphologyError(f"{source}: [types.{type_name}] must be a table, got {overrides!r}")
     overrides = dict(overrides)
     servo_over = overrides.pop("servo", None)
+    for key, value in overrides.items():
+        low, strict, unit = _PART_RANGES.get(key, (None, False, ""))
+        _check_value(f"[types.{type_name}] {key}", value, low, strict, unit, MorphologyError,
+                     source)
+        if key in _FRACTIONS and not value < 1:
+            raise MorphologyError(
+                f"{source}: [types.{type_name}] {key} = {value!r} must be below 1 (a share)"
+            )
+    if isinstance(servo_over, dict):
+        for key, value in servo_over.items():
+            if key in _SERVO_RANGES:
+                low, strict, unit = _SERVO_RANGES[key]
+                _check_value(f"[types.{type_name}.servo] {key}", value, low, strict, unit,
+                             MorphologyError, source)
     try:
         part = FACTORIES[type_name](**overrides)
         if servo_over is not None:
@@ -416,3 +473,6 @@ def make_part_type(type_name: str, overrides: dict, source: str) -> PartType:
         raise MorphologyError(
             f"{source}: invalid parameters {sorted(overrides)} for type {type_name!r}: {exc}"
         ) from exc
+    except SettingsError as exc:
+        raise MorphologyError(f"{source}: [types.{type_name}.servo]: {exc}") from exc
+

@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import ast
 import math
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -218,3 +219,25 @@ def test_package_imports_no_other_project_package():
                 names = [node.module]
             for n in names:
                 assert n.split(".")[0] not in forbidden, f"{f.name} imports {n}"
+
+
+@pytest.mark.parametrize(
+    ("types", "needle"),
+    [
+        ("[types.y1]\nmass = -0.05", "[types.y1] mass = -0.05 must be > 0 kg"),
+        ("[types.y1]\nmass = nan", "[types.y1] mass = nan must be a finite number"),
+        ("[types.y1]\nservo_side_fraction = 1.5", "must be below 1"),
+        ("[types.y1.servo]\nmax_torque = 0.0", "max_torque = 0.0 must be > 0 N m"),
+        ("[types.y1.servo]\nmax_torque = 'strong'", "must be a finite number"),
+        ("[types.y1.servo]\nq_min = 2.0", "q_min < q_max"),
+        ("[types.y1.servo]\ndamping = -1.0", "damping = -1.0 must be >= 0"),
+    ],
+)
+def test_type_overrides_are_validated_before_exudyn(types, needle):
+    text = (
+        f'name = "bad"\n{types}\n[[parts]]\nname = "a"\ntype = "y1"\n[[parts]]\nname = "b"\n'
+        'type = "y1"\n[[connections]]\nfrom = "a.b_end"\nto = "b.a_end"\n'
+    )
+    with pytest.raises(MorphologyError) as info:
+        parse_morphology(tomllib.loads(text), "bad.toml", text)
+    assert needle in str(info.value) and "bad.toml" in str(info.value)
