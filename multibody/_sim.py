@@ -84,11 +84,8 @@ class RobotSim:
         self._q_hi = np.array([s.q_max for s in self._sys.servos])
         self._targets = np.zeros(self.n_joints)
         self._sim = self._make_settings()
-        self._solver = exu.MainSolverImplicitSecondOrder()
+        self._solver = None  # made by reset(): a new solver for every run
         self._jacobian_reuse: _JacobianReuse | None = None
-        if self.settings.solver.reuse_jacobian:
-            self._jacobian_reuse = _JacobianReuse()
-            self._solver.SetUserFunctionComputeNewtonJacobian(self._sys.mbs, self._jacobian_reuse)
         ode2 = self._sys.mbs.systemData.GetODE2Coordinates(configuration=_CFG.Initial)
         self._ode2_initial = np.asarray(ode2).copy()
         self._ref_coords = np.asarray(
@@ -207,7 +204,8 @@ class RobotSim:
     def reset(self, q0: np.ndarray | None = None, height: float = 0.0) -> None:
         """Put the robot back on the ground at joint angles ``q0`` (rad), at rest, time 0.
 
-        The system is not rebuilt; the solver is re-initialised once. Set-points are set to
+        The system is not rebuilt; a new solver starts from the assembled state, so a run after
+        a reset repeats a fresh build's run bit for bit. Set-points are set to
         ``q0`` (clipped). Robots with closed kinematic loops accept only zero angles. With
         ``fixed_parts`` the first body stays where it was built (no drop onto the ground).
 
@@ -232,14 +230,27 @@ class RobotSim:
         # the assembled contact and constraint state, not what a recovery last left in the
         # Initial configuration (that made a reset after a recovery differ from a fresh run)
         rest = (coords, np.zeros_like(coords), self._data_initial, self._ae_initial)
+        # a new solver: the old one's step-size history made runs after a reset differ
+        self._new_solver()
         self._init_solver(rest, 0.0, True, 1.0)
-        if self._jacobian_reuse is not None:
-            self._jacobian_reuse.reused = 0
         self._ticks = 0
         self._steps = 0
         self._counts_base = {}
         self._recoveries = 0
         self._check(where="reset")
+
+    def _new_solver(self) -> None:
+        """A fresh Exudyn solver (and Jacobian hook) for a run from time 0.
+
+        ``InitializeSolver`` keeps the previous run's step-size history (current, last and
+        recommended step size), so re-initialising the old solver did not repeat a fresh run
+        bit for bit; a new solver object does (and costs far less than a rebuild).
+        """
+        self._solver = exu.MainSolverImplicitSecondOrder()
+        self._jacobian_reuse = None
+        if self.settings.solver.reuse_jacobian:
+            self._jacobian_reuse = _JacobianReuse()
+            self._solver.SetUserFunctionComputeNewtonJacobian(self._sys.mbs, self._jacobian_reuse)
 
     def _coordinates_for(self, q: np.ndarray) -> np.ndarray:
         if not np.any(q):
@@ -501,6 +512,24 @@ class RobotSim:
         rot, pos = self.body_pose(self._sys.marker_body)
         ref = self._sys.body_ref[self._sys.marker_body][:3, :3]
         return rot @ ref.T, pos + rot @ self._sys.marker_local
+
+    def marker_state(self) -> tuple[np.ndarray, float, bool]:
+        """Marker position (m), heading (rad) and upright flag in one call.
+
+        The heading is the yaw of the marker part relative to its start orientation (z-y-x
+        angles, as :attr:`Sensors.heading`); upright is False when the part's start "up" axis
+        points below horizontal.
+        """
+        rel, pos = self.marker_pose()
+        return pos, float(np.arctan2(rel[1, 0], rel[0, 0])), bool(rel[2, 2] > 0.0)
+
+    def heading(self) -> float:
+        """Yaw of the marker part relative to its start orientation, rad."""
+        return self.marker_state()[1]
+
+    def upright(self) -> bool:
+        """False when the marker part is flipped (start "up" axis below horizontal)."""
+        return self.marker_state()[2]
 
     def read_sensors(self) -> Sensors:
         """Snapshot of all measurements (see :class:`Sensors`)."""

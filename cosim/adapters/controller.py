@@ -11,8 +11,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-import numpy as np
-
 from ..component import Component
 from ..ports import Port
 
@@ -75,12 +73,7 @@ class ControllerComponent(Component):
         self.y["u"][:] = self.instance.step(dt, self.u["measured"])
 
     def _get(self):
-        inst = self.instance
-        return inst._z.copy(), inst._ticks, inst.n_steps, np.array(inst.params)
+        return self.instance.get_state()
 
     def _set(self, inner) -> None:
-        z, ticks, n_steps, params = inner
-        self.instance.set_parameters(params)
-        self.instance._z[:] = z
-        self.instance._ticks = ticks
-        self.instance.n_steps = n_steps
+        self.instance.set_state(inner)

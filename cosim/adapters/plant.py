@@ -1,10 +1,8 @@
 """The multibody plant (an Exudyn :class:`multibody.RobotSim`) as a co-simulation component.
 
-The robot is built once; every macro step writes the set-points and continues the same
-solver (``RobotSim.advance``), never re-initialising it. ``reset()`` after a run rebuilds the
-robot (about 8 ms for the Y-bot): ``RobotSim.reset`` alone was measured not to repeat a run
-bit for bit (alternate resets differed by up to 0.04 rad after three 10 ms steps with jumping
-set-points), which would break reproducible co-simulations.
+Port mapping only: every macro step writes ``q_ref`` to the servos, continues the same solver
+(``RobotSim.advance``) and copies the robot's readings to the outputs. ``reset()`` is
+``RobotSim.reset`` (bit-reproducible: a run after it equals a fresh build's run).
 """
 
 from __future__ import annotations
@@ -55,9 +53,7 @@ class RobotPlant(Component):
             morphology = load_morphology(morphology)
         self.morphology = morphology
         self.settings = settings
-        self._build = build_robot
         sim = build_robot(morphology, settings)
-        self._fresh = True
         n = sim.n_joints
         outs = [
             Port("q", n, "rad", "hinge angles"),
@@ -78,11 +74,7 @@ class RobotPlant(Component):
         self._reset()
 
     def _reset(self) -> None:
-        if not self._fresh:
-            self.sim = self._build(self.morphology, self.settings)
-        self._fresh = False
-        if self.q0 is not None:  # a fresh RobotSim is already reset to zero angles
-            self.sim.reset(self.q0)
+        self.sim.reset(self.q0)
         self._read()
 
     def _read(self) -> None:
@@ -98,11 +90,8 @@ class RobotPlant(Component):
             y["upright"][0] = 1.0 if s.upright else 0.0
             return
         y["q"][:] = self.sim.joint_positions()
-        rel, pos = self.sim.marker_pose()
-        y["position"][:] = pos
-        # yaw of the marker relative to its start (z-y-x convention)
-        y["heading"][0] = np.arctan2(rel[1, 0], rel[0, 0])
-        y["upright"][0] = 1.0 if rel[2, 2] > 0.0 else 0.0
+        y["position"][:], y["heading"][0], upright = self.sim.marker_state()
+        y["upright"][0] = 1.0 if upright else 0.0
 
     def _step(self, t: float, dt: float) -> None:
         self.sim.set_targets(self.u["q_ref"])

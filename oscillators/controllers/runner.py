@@ -85,6 +85,21 @@ class ControllerInstance:
         """Copy of the last safe set-points (rad)."""
         return self._z[self.controller.n_state :].copy()
 
+    def get_state(self) -> tuple[np.ndarray, int, int, np.ndarray]:
+        """Snapshot for :meth:`set_state`: copies of ``(z, ticks, n_steps, params)``.
+
+        ``z`` is the state ``[x, u_prev]``, ``ticks`` the time in integer nanoseconds.
+        """
+        return self._z.copy(), self._ticks, self.n_steps, np.array(self.params)
+
+    def set_state(self, state: tuple[np.ndarray, int, int, np.ndarray]) -> None:
+        """Restore a :meth:`get_state` snapshot (state, time, step count and parameters)."""
+        z, ticks, n_steps, params = state
+        self.set_parameters(params)
+        self._z[:] = z
+        self._ticks = ticks
+        self.n_steps = n_steps
+
     def step(self, dt: float, measured: Sequence[float] | np.ndarray | None = None) -> np.ndarray:
         """Advance one control step and return the new safe set-points (rad).
 

@@ -41,3 +41,24 @@ def test_plant_in_master_equals_direct_stepping():
     np.testing.assert_allclose(ybot_sim.joint_positions(), q_master, atol=1e-12)
     # the servos track: joint angles follow the set-points within a few tenths of a rad
     assert np.abs(q_master - targets(0.99)).max() < 0.5
+
+
+def test_plant_reset_repeats_the_run_without_a_rebuild():
+    plant = RobotPlant("plant", "ybot", step=0.01)
+    sim = plant.sim
+    rng = np.random.default_rng(1)
+    q_refs = rng.uniform(-1.0, 1.0, (20, plant.sim.n_joints))
+
+    def run():
+        out = []
+        for k, q in enumerate(q_refs):
+            plant.u["q_ref"][:] = q
+            plant.do_step(k * 0.01, 0.01)
+            ports = ("q", "position", "heading", "upright")
+            out.append(np.concatenate([plant.y[p] for p in ports]))
+        return np.array(out)
+
+    first = run()
+    plant.reset()
+    assert plant.sim is sim
+    assert np.array_equal(run(), first)

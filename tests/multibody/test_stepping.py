@@ -175,3 +175,57 @@ def test_jacobian_reuse_across_advance_calls_keeps_the_solution():
         # within 10 % of the stiff reference, test_robots.py)
         assert np.linalg.norm(d_on - d_off) < 0.08 * np.linalg.norm(d_off), gait.name
     assert totals[True] < 0.9 * totals[False]
+
+
+def _every_reading(sim, n=30, seed=0):
+    """Drive ``sim`` with jumping random set-points; every state and sensor array per step."""
+    rng = np.random.default_rng(seed)
+    sd = sim._sys.mbs.systemData
+    out = []
+    for _ in range(n):
+        sim.set_targets(rng.uniform(-1.0, 1.0, sim.n_joints))
+        sim.advance(0.01)
+        s = sim.read_sensors()
+        out.append(
+            [
+                np.asarray(sd.GetODE2Coordinates()),
+                np.asarray(sd.GetODE2Coordinates_t()),
+                np.asarray(sd.GetDataCoordinates()),
+                s.q,
+                s.qd,
+                s.q_target,
+                s.torque,
+                s.marker_position,
+                np.array([s.time, s.heading, s.roll, s.pitch, s.upright]),
+                s.contact_forces,
+                np.array(list(sim.solver_statistics().values())),
+            ]
+        )
+    return out
+
+
+@pytest.mark.parametrize("name", ["minibot", "ybot"])
+def test_reset_then_run_equals_a_fresh_build_to_the_last_bit(name):
+    """Jumping set-points stress the solver's step-size control: the run after each reset
+    repeats the fresh build's run exactly (re-initialising the old solver did not: it kept
+    its step-size history, and resets differed by up to 5 rad/s)."""
+    morph = load_morphology(name)
+    fresh = _every_reading(build_robot(morph))
+    sim = build_robot(morph)
+    for _ in range(3):
+        run = _every_reading(sim)
+        for k, (a, b) in enumerate(zip(run, fresh, strict=True)):
+            for x, y in zip(a, b, strict=True):
+                assert np.array_equal(x, y), f"{name}: step {k} differs after a reset"
+        sim.reset()
+    assert sim.time == 0.0 and sim.solver_steps == 0
+
+
+def test_marker_state_is_the_sensors_pose(minibot):
+    minibot.reset()
+    run_gait(minibot, SineGait((0.7, 0.7), (0.0, 2.0)), 0.5)
+    pos, heading, upright = minibot.marker_state()
+    s = minibot.read_sensors()
+    assert np.array_equal(pos, s.marker_position)
+    assert heading == s.heading == minibot.heading()
+    assert upright is s.upright is minibot.upright() is True
