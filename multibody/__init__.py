@@ -1,5 +1,6 @@
 """Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
 
+import multibody._exudyn  # noqa: F401  (first: Exudyn's fast build)
 from multibody._gaits import GaitResult, SineGait, demo_gait, run_gait, validation_gaits
 from multibody._icf import IcfResult, icf_experiment
 from multibody._loader import builtin_morphologies, load_morphology, parse_morphology

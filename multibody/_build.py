@@ -3,21 +3,29 @@
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field
 
 import numpy as np
 
-sys.exudynFast = True  # fast build without range checks (must precede the first import)
-import exudyn as exu  # noqa: E402
-import exudyn.itemInterface as eii  # noqa: E402
-from exudyn.advancedUtilities import CreateSymbolicUserFunction  # noqa: E402
-from exudyn.utilities import InertiaCuboid, InertiaCylinder, RigidBodyInertia  # noqa: E402
-
-from multibody._morphology import Morphology, Segment  # noqa: E402
-from multibody._parts import Block, ServoSpec  # noqa: E402
-from multibody._settings import ContactSettings, SimSettings  # noqa: E402
-from multibody.errors import SettingsError  # noqa: E402
+from multibody._contact import (
+    ContactSettings,
+    add_corner_contact,
+    add_ground,
+    ground_clearance,
+    select_corners,
+)
+from multibody._exudyn import (
+    CreateSymbolicUserFunction,
+    InertiaCuboid,
+    InertiaCylinder,
+    RigidBodyInertia,
+    eii,
+    exu,
+)
+from multibody._morphology import Morphology, Segment
+from multibody._parts import Block, ServoSpec
+from multibody._settings import SimSettings
+from multibody.errors import SettingsError
 
 esym = exu.symbolic
 
@@ -70,47 +78,6 @@ def _compose_inertia(items: list[tuple[float, np.ndarray, np.ndarray]]) -> Rigid
     return RigidBodyInertia(mass=mass, inertiaTensor=j, com=com, inertiaTensorAtCOM=True)
 
 
-def _contact_points(b: Block, r: float, corners: str) -> np.ndarray:
-    """Corner-sphere centres of a block in the part frame, inset by r."""
-    v = b.vertices()
-    c = np.asarray(b.center)
-    if b.sides == 0:
-        centres = v - r * np.sign(v - c)
-    else:
-        d = v - c
-        horiz = d.copy()
-        horiz[:, 2] = 0.0
-        horiz /= np.linalg.norm(horiz, axis=1, keepdims=True)
-        centres = v - r * horiz - r * np.sign(d[:, 2:3]) * np.array([0.0, 0.0, 1.0])
-    return centres
-
-
-def _select_corners(pt, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.ndarray:
-    """Contact-sphere centres (part frame) of block ``b``.
-
-    ``"bottom"`` (the default): the vertices on the block's face nearest the ground at zero
-    joint angles (on the 12 validation gaits the same crawls as every vertex);
-    ``"bottom_outer"``: the same without those on a module's hinge plane (the default before
-    version 0.2; it changes those crawls by up to 45 %, see ``docs/multibody.md``, "Which
-    corners"); ``"all"``: every vertex.
-    """
-    pts = _contact_points(b, cs.sphere_radius, cs.corners)
-    if cs.corners == "none":
-        return pts[:0]
-    if cs.corners == "all":
-        return pts
-    world_z = (pts @ pose[:3, :3].T + pose[:3, 3])[:, 2]
-    on_bottom = world_z < world_z.min() + 1e-6
-    pts = pts[on_bottom]
-    if pt.active and cs.corners == "bottom_outer":
-        axis = np.asarray(pt.hinge_axis)
-        rel = b.vertices()[on_bottom] - np.asarray(pt.hinge_origin)
-        rel_perp = rel - np.outer(rel @ axis, axis)
-        # drop corners on the hinge plane (x = hinge x in the module frame)
-        pts = pts[np.abs(rel_perp[:, 0]) > 1e-9]
-    return pts
-
-
 def _servo_function(servo: ServoSpec):
     """Servo torque law for the torsional spring-damper's symbolic user function.
 
@@ -138,25 +105,15 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
     """Create and assemble the Exudyn system of ``morph`` at zero joint angles."""
     cs: ContactSettings = settings.contact_settings
     poses = morph.segment_poses()
-    # contact candidates in world, to place the robot on the ground
-    lowest = np.inf
-    for p in morph.parts:
-        for seg, blocks in p.part_type.blocks.items():
-            t = poses[(p.name, seg)]
-            for b in blocks:
-                pts = _contact_points(b, cs.sphere_radius, cs.corners) @ t[:3, :3].T + t[:3, 3]
-                lowest = min(lowest, float(pts[:, 2].min()))
-    z_shift = cs.sphere_radius - lowest
+    # place the robot on the ground: its lowest corner sphere touches it
+    z_shift = ground_clearance(morph, poses, cs.sphere_radius)
     for k in poses:
         poses[k] = poses[k].copy()
         poses[k][2, 3] += z_shift
 
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    ground = mbs.AddObject(eii.ObjectGround())
-    m_ground = mbs.AddMarker(
-        eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, -cs.ground_radius])
-    )
+    ground, m_ground = add_ground(mbs, cs)
     names, objs, nodes, refs, seg_body = [], [], [], [], {}
     contacts, contact_body, body_blocks = [], [], []
     for ci, cluster in enumerate(morph.clusters):
@@ -173,7 +130,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
                 shade = 1.0 if seg[1] == "a" else 0.75  # the moving half a little darker
                 colour = tuple(shade * x for x in pt.color)
                 body_blocks.append((ci, b.vertices() @ r.T + rel[:3, 3], b.sides, colour))
-                pts = _select_corners(morph.part(seg[0]).part_type, b, poses[seg], cs)
+                pts = select_corners(morph.part(seg[0]).part_type, b, poses[seg], cs)
                 local_pts.extend(list(pts @ rel[:3, :3].T + rel[:3, 3]))
             seg_body[seg] = ci
         obj = mbs.CreateRigidBody(
@@ -187,27 +144,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         nodes.append(mbs.GetObject(obj)["nodeNumber"])
         refs.append(t_body)
         for lp in local_pts:
-            mk = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(lp)))
-            nd = mbs.AddNode(
-                eii.NodeGenericData(
-                    numberOfDataCoordinates=4, initialCoordinates=[0.1, 0.0, 0.0, 0.0]
-                )
-            )
-            co = mbs.AddObject(
-                eii.ObjectContactSphereSphere(
-                    markerNumbers=[m_ground, mk],
-                    nodeNumber=nd,
-                    spheresRadii=[cs.ground_radius, cs.sphere_radius],
-                    dynamicFriction=settings.cof,
-                    frictionProportionalZone=cs.friction_regularization,
-                    contactStiffness=cs.stiffness,
-                    contactDamping=cs.damping,
-                    impactModel=cs.impact_model,
-                    restitutionCoefficient=cs.restitution,
-                    minimumImpactVelocity=cs.minimum_impact_velocity,
-                )
-            )
-            contacts.append(co)
+            contacts.append(add_corner_contact(mbs, m_ground, obj, lp, cs, settings.cof))
             contact_body.append(ci)
 
     springs, servos, symbolic = [], [], []

@@ -1,4 +1,4 @@
-"""Sensor readings of a simulated robot and the potentiometer model."""
+"""Sensor readings of a simulated robot: the Exudyn readout, the snapshot, the potentiometer."""
 
 from __future__ import annotations
 
@@ -6,7 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from multibody._contact import contact_forces
+from multibody._exudyn import exu
+from multibody._geometry import euler_angles_zyx
 from multibody.errors import SettingsError
+
+_OV = exu.OutputVariableType
 
 
 @dataclass(frozen=True)
@@ -107,3 +112,102 @@ class Sensors:
         ndarray, shape (n_joints,)
         """
         return model.read(self.q, rng)
+
+
+class Readout:
+    """Reads joints, bodies, marker, contacts and energy of one assembled system.
+
+    Parameters
+    ----------
+    sys : BuiltSystem
+        The system's handles (see ``multibody._build``).
+    gravity : float
+        Gravitational acceleration, m/s^2 (for the potential energy).
+    """
+
+    def __init__(self, sys, gravity: float) -> None:
+        self.sys = sys
+        self.mbs = sys.mbs
+        self.gravity = gravity
+        self._marker_ref = sys.body_ref[sys.marker_body][:3, :3]
+
+    def joint_positions(self) -> np.ndarray:
+        """Hinge angles, rad."""
+        mbs = self.mbs
+        return np.array([mbs.GetObjectOutput(s, _OV.Rotation) for s in self.sys.springs])
+
+    def joint_velocities(self) -> np.ndarray:
+        """Hinge angular velocities, rad/s."""
+        mbs = self.mbs
+        qd = [mbs.GetObjectOutput(s, _OV.AngularVelocityLocal) for s in self.sys.springs]
+        return np.array(qd).reshape(-1)
+
+    def joint_torques(self) -> np.ndarray:
+        """Torques the servos exert on their hinges, N m."""
+        mbs = self.mbs
+        tq = -np.array([mbs.GetObjectOutput(s, _OV.TorqueLocal) for s in self.sys.springs])
+        return tq.reshape(-1)
+
+    def body_pose(self, bi: int) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation matrix and position (m) of body ``bi``'s frame."""
+        mbs = self.mbs
+        nd = self.sys.body_nodes[bi]
+        rot = np.asarray(mbs.GetNodeOutput(nd, _OV.RotationMatrix)).reshape(3, 3)
+        return rot, np.asarray(mbs.GetNodeOutput(nd, _OV.Position))
+
+    def marker_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Orientation relative to the start and position (m) of the marker point."""
+        rot, pos = self.body_pose(self.sys.marker_body)
+        return rot @ self._marker_ref.T, pos + rot @ self.sys.marker_local
+
+    def marker_state(self) -> tuple[np.ndarray, float, bool]:
+        """Marker position (m), heading (rad, yaw relative to the start) and upright flag."""
+        rel, pos = self.marker_pose()
+        return pos, float(np.arctan2(rel[1, 0], rel[0, 0])), bool(rel[2, 2] > 0.0)
+
+    def sensors(self, time: float, q_target: np.ndarray) -> Sensors:
+        """Snapshot at simulated ``time`` (s) with the clipped set-points ``q_target`` (rad)."""
+        rel, pos = self.marker_pose()
+        yaw, pitch, roll = euler_angles_zyx(rel)
+        return Sensors(
+            time=time,
+            q=self.joint_positions(),
+            qd=self.joint_velocities(),
+            q_target=q_target.copy(),
+            torque=self.joint_torques(),
+            marker_position=pos,
+            heading=yaw,
+            roll=roll,
+            pitch=pitch,
+            upright=bool(rel[2, 2] > 0.0),
+            contact_forces=contact_forces(self.mbs, self.sys.contacts),
+        )
+
+    def energy(self) -> tuple[float, float]:
+        """Kinetic and gravitational potential energy (z = 0 datum) of all bodies, J."""
+        mbs = self.mbs
+        kin = pot = 0.0
+        for bi, obj in enumerate(self.sys.body_objects):
+            p = mbs.GetObjectParameter(obj, "mass")
+            inertia = np.asarray(mbs.GetObjectParameter(obj, "inertia"))
+            com = np.asarray(mbs.GetObjectParameter(obj, "centerOfMass"))
+            rot, pos = self.body_pose(bi)
+            nd = self.sys.body_nodes[bi]
+            v = np.asarray(mbs.GetNodeOutput(nd, _OV.Velocity))
+            w_loc = np.asarray(mbs.GetNodeOutput(nd, _OV.AngularVelocityLocal))
+            j = np.array(
+                [
+                    [inertia[0], inertia[5], inertia[4]],
+                    [inertia[5], inertia[1], inertia[3]],
+                    [inertia[4], inertia[3], inertia[2]],
+                ]
+            )
+            v_com = v + rot @ np.cross(w_loc, com)
+            kin += 0.5 * p * v_com @ v_com + 0.5 * w_loc @ (j - p * _skew2(com)) @ w_loc
+            pot += p * self.gravity * float((pos + rot @ com)[2])
+        return float(kin), float(pot)
+
+
+def _skew2(c: np.ndarray) -> np.ndarray:
+    # parallel-axis term: m (|c|^2 I - c c^T); inertia about the reference point -> about the COM
+    return -(c @ c * np.eye(3) - np.outer(c, c))

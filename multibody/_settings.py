@@ -1,62 +1,14 @@
-"""Simulation settings: contact model presets and solver settings, as frozen dataclasses."""
+"""Simulation settings (solver, friction, limits) as frozen dataclasses; contact: ``_contact``."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
 
+from multibody._contact import CONTACT_MODELS, CONTACT_PRESETS, ContactSettings
 from multibody.errors import SettingsError
 
-
-@dataclass(frozen=True)
-class ContactSettings:
-    """Penalty contact of corner spheres against a huge ground sphere (a plane in practice).
-
-    Parameters
-    ----------
-    stiffness : float
-        Normal contact stiffness per corner, N/m.
-    damping : float
-        Linear normal contact damping per corner, N s/m (0 by default: a linear damper jumps
-        at touch-down and made Newton fail; Hunt-Crossley damping is used instead).
-    friction_regularization : float
-        Velocity below which Coulomb friction is proportional to slip velocity, m/s.
-    sphere_radius : float
-        Radius of the corner contact spheres, m.
-    ground_radius : float
-        Radius of the ground sphere, m (1e4 m: 12.5 um drop at 0.5 m from the origin).
-    impact_model : int
-        Exudyn impact model: 0 linear spring (+ linear damping), 1 Hunt-Crossley (damping
-        grows with penetration: continuous at touch-down), 2 Gonthier et al.
-    restitution : float
-        Coefficient of restitution used by impact models 1 and 2.
-    minimum_impact_velocity : float
-        Lower bound of the impact velocity in the damping of impact models 1 and 2, m/s.
-    corners : str
-        ``"bottom"`` (default): the corners of each block that face the ground at zero joint
-        angles (on the 12 validation gaits the same crawls as every corner);
-        ``"bottom_outer"``: the same without a module's inner corners on its hinge plane (the
-        default before version 0.2, fewer contacts but crawls up to 45 % off: see
-        docs/multibody.md, "Which corners"); ``"all"``: every block vertex (robots that roll or
-        flip); ``"none"``: no ground contact (rigs).
-    """
-
-    stiffness: float = 1.0e4
-    damping: float = 0.0
-    friction_regularization: float = 1.0e-2
-    sphere_radius: float = 2.0e-3
-    ground_radius: float = 1.0e4
-    impact_model: int = 1
-    restitution: float = 0.3
-    minimum_impact_velocity: float = 0.01
-    corners: str = "bottom"
-
-
-#: Validated default contact (see the reference test) and a softer, faster one for sweeps.
-CONTACT_PRESETS: dict[str, ContactSettings] = {
-    "default": ContactSettings(),
-    "sweep": ContactSettings(stiffness=1.0e3, friction_regularization=3.0e-2),
-}
+__all__ = ["CONTACT_PRESETS", "ContactSettings", "SimSettings", "SolverSettings"]
 
 
 @dataclass(frozen=True)
@@ -125,7 +77,8 @@ class SimSettings:
     cof : float
         Coulomb coefficient of friction between modules and ground.
     contact : str or ContactSettings
-        A preset name (``"default"``, validated; ``"sweep"``, softer and faster) or settings.
+        A name registered in :data:`CONTACT_MODELS` (``"default"``, validated; ``"sweep"``,
+        softer and faster) or settings.
     solver : SolverSettings
         Time-integration settings.
     gravity : float
@@ -149,22 +102,12 @@ class SimSettings:
     def __post_init__(self) -> None:
         if not (math.isfinite(self.cof) and self.cof >= 0.0):
             raise SettingsError(f"SimSettings.cof must be a finite number >= 0, got {self.cof}")
-        if isinstance(self.contact, str) and self.contact not in CONTACT_PRESETS:
+        if isinstance(self.contact, str) and self.contact not in CONTACT_MODELS:
             raise SettingsError(
                 f"SimSettings.contact: unknown preset {self.contact!r}; "
-                f"use one of {sorted(CONTACT_PRESETS)} or a ContactSettings"
+                f"use one of {list(CONTACT_MODELS.names())} or a ContactSettings"
             )
-        if self.contact_settings.corners not in {"bottom", "bottom_outer", "all", "none"}:
-            raise SettingsError(
-                f"ContactSettings.corners must be 'bottom', 'bottom_outer', 'all' or 'none', "
-                f"got {self.contact_settings.corners!r}"
-            )
-        v0 = self.contact_settings.minimum_impact_velocity
-        if not (math.isfinite(v0) and v0 >= 0.0):
-            raise SettingsError(
-                f"ContactSettings.minimum_impact_velocity must be a finite number >= 0 m/s, "
-                f"got {v0}"
-            )
+        self.contact_settings.check()
         if not self.solver.step_size > 0:
             raise SettingsError(
                 f"SolverSettings.step_size must be > 0, got {self.solver.step_size}"
@@ -175,7 +118,7 @@ class SimSettings:
         """The resolved :class:`ContactSettings`."""
         if isinstance(self.contact, ContactSettings):
             return self.contact
-        return CONTACT_PRESETS[self.contact]
+        return CONTACT_MODELS.make(self.contact)
 
     @classmethod
     def reference(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:

@@ -74,17 +74,17 @@ def _drive(sim, n=200, reinit_around=None):
     for i in range(n):
         sim.set_targets(GAIT.targets(sim.time))
         if i == reinit_around:
-            sim._init_solver(sim._state(), sim.time, True, 1.0)
+            sim._integ.init(sim._integ.state(), sim.time, True, 1.0)
         sim.advance(0.01)
         if i == reinit_around:
-            sim._init_solver(sim._state(), sim.time, True, 1.0)
+            sim._integ.init(sim._integ.state(), sim.time, True, 1.0)
     return (sim.marker_pose()[1] - p0)[:2]
 
 
 def _crawl(fail_at=(), blow_up_at=(), n=200):
     sim = build_robot(load_morphology("minibot"), SimSettings())
-    solver = _FailingSolver(sim._solver, fail_at, blow_up_at)
-    sim._solver = solver
+    solver = _FailingSolver(sim._integ.solver, fail_at, blow_up_at)
+    sim._integ.solver = solver
     return sim, solver, _drive(sim, n)
 
 
@@ -120,7 +120,7 @@ def test_second_retry_uses_full_newton_then_gives_up_with_a_clear_error():
     iterations, jacobians = solver.work[53]
     assert jacobians < iterations
     sim = build_robot(load_morphology("minibot"), SimSettings())
-    sim._solver = _FailingSolver(sim._solver, {10, 11, 12})
+    sim._integ.solver = _FailingSolver(sim._integ.solver, {10, 11, 12})
     with pytest.raises(SimulationDiverged, match="solved again with a fresh solver") as err:
         _drive(sim, 100)
     assert err.value.body == "solver"
@@ -133,7 +133,7 @@ def test_an_interval_that_ends_diverged_is_solved_again():
     assert sim.solver_statistics()["recoveries"] == 1 and solver.calls == 201
     np.testing.assert_allclose(d, _mirror(80), rtol=0, atol=1e-12)
     sim = build_robot(load_morphology("minibot"), SimSettings())
-    sim._solver = _FailingSolver(sim._solver, (), blow_up_at={30, 31, 32})
+    sim._integ.solver = _FailingSolver(sim._integ.solver, (), blow_up_at={30, 31, 32})
     with pytest.raises(SimulationDiverged, match="has speed 100 m/s") as err:
         _drive(sim, 100)
     assert err.value.time == pytest.approx(0.31)  # the end of the interval that blew up

@@ -1,0 +1,216 @@
+"""Ground contact: the settings, the named contact models, the corner geometry and the law.
+
+Every block carries contact spheres at (a chosen subset of) its corners; each sphere touches a
+huge ground sphere (a plane in practice) through Exudyn's ``ObjectContactSphereSphere``:
+penalty normal force with Hunt-Crossley damping and regularised Coulomb friction.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from functools import partial
+
+import numpy as np
+
+from multibody._exudyn import eii, exu
+from multibody._parts import Block, PartType
+from multibody._registry import Registry
+from multibody.errors import SettingsError
+
+#: Values of :attr:`ContactSettings.corners`.
+CORNER_CHOICES = ("bottom", "bottom_outer", "all", "none")
+_OV = exu.OutputVariableType
+
+
+@dataclass(frozen=True)
+class ContactSettings:
+    """Penalty contact of corner spheres against a huge ground sphere (a plane in practice).
+
+    Parameters
+    ----------
+    stiffness : float
+        Normal contact stiffness per corner, N/m.
+    damping : float
+        Linear normal contact damping per corner, N s/m (0 by default: a linear damper jumps
+        at touch-down and made Newton fail; Hunt-Crossley damping is used instead).
+    friction_regularization : float
+        Velocity below which Coulomb friction is proportional to slip velocity, m/s.
+    sphere_radius : float
+        Radius of the corner contact spheres, m.
+    ground_radius : float
+        Radius of the ground sphere, m (1e4 m: 12.5 um drop at 0.5 m from the origin).
+    impact_model : int
+        Exudyn impact model: 0 linear spring (+ linear damping), 1 Hunt-Crossley (damping
+        grows with penetration: continuous at touch-down), 2 Gonthier et al.
+    restitution : float
+        Coefficient of restitution used by impact models 1 and 2.
+    minimum_impact_velocity : float
+        Lower bound of the impact velocity in the damping of impact models 1 and 2, m/s.
+    corners : str
+        ``"bottom"`` (default): the corners of each block that face the ground at zero joint
+        angles (on the 12 validation gaits the same crawls as every corner);
+        ``"bottom_outer"``: the same without a module's inner corners on its hinge plane
+        (fewer contacts, crawls up to 45 % off; the default before version 0.2);
+        ``"all"``: every block vertex (robots that roll or flip); ``"none"``: no ground
+        contact (rigs).
+    """
+
+    stiffness: float = 1.0e4
+    damping: float = 0.0
+    friction_regularization: float = 1.0e-2
+    sphere_radius: float = 2.0e-3
+    ground_radius: float = 1.0e4
+    impact_model: int = 1
+    restitution: float = 0.3
+    minimum_impact_velocity: float = 0.01
+    corners: str = "bottom"
+
+    def check(self) -> None:
+        """Raise :class:`SettingsError` for an unknown corner choice or impact velocity."""
+        if self.corners not in CORNER_CHOICES:
+            raise SettingsError(
+                f"ContactSettings.corners must be 'bottom', 'bottom_outer', 'all' or 'none', "
+                f"got {self.corners!r}"
+            )
+        v0 = self.minimum_impact_velocity
+        if not (math.isfinite(v0) and v0 >= 0.0):
+            raise SettingsError(
+                f"ContactSettings.minimum_impact_velocity must be a finite number >= 0 m/s, "
+                f"got {v0}"
+            )
+
+
+#: Contact models by name; ``SimSettings(contact=NAME)`` makes one. ``"default"`` is the
+#: validated model, ``"sweep"`` a softer, faster one for parameter sweeps.
+CONTACT_MODELS: Registry[ContactSettings] = Registry("contact model", SettingsError)
+CONTACT_MODELS.register("default", ContactSettings)
+CONTACT_MODELS.register(
+    "sweep", partial(ContactSettings, stiffness=1.0e3, friction_regularization=3.0e-2)
+)
+
+
+class _Presets(Mapping):
+    """Read-only ``{name: ContactSettings}`` view of :data:`CONTACT_MODELS`."""
+
+    def __getitem__(self, name: str) -> ContactSettings:
+        if name not in CONTACT_MODELS:
+            raise KeyError(name)
+        return CONTACT_MODELS.make(name)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(CONTACT_MODELS.names())
+
+    def __len__(self) -> int:
+        return len(CONTACT_MODELS)
+
+
+#: The registered contact models as a mapping (kept for existing callers).
+CONTACT_PRESETS: Mapping[str, ContactSettings] = _Presets()
+
+
+# ---------------------------------------------------------------------- corner geometry
+def contact_points(b: Block, r: float) -> np.ndarray:
+    """Centres of spheres of radius ``r`` (m) inset into every corner of block ``b``.
+
+    Returns an (n_vertices, 3) array in the part frame, m.
+    """
+    v = b.vertices()
+    c = np.asarray(b.center)
+    if b.sides == 0:
+        return v - r * np.sign(v - c)
+    d = v - c
+    horiz = d.copy()
+    horiz[:, 2] = 0.0
+    horiz /= np.linalg.norm(horiz, axis=1, keepdims=True)
+    return v - r * horiz - r * np.sign(d[:, 2:3]) * np.array([0.0, 0.0, 1.0])
+
+
+def select_corners(pt: PartType, b: Block, pose: np.ndarray, cs: ContactSettings) -> np.ndarray:
+    """Contact-sphere centres (part frame, m) of block ``b`` of a part at world ``pose``.
+
+    ``cs.corners`` chooses them (see :class:`ContactSettings`): ``"bottom"`` keeps the
+    vertices on the face nearest the ground, ``"bottom_outer"`` drops from those the ones on
+    a module's hinge plane.
+    """
+    pts = contact_points(b, cs.sphere_radius)
+    if cs.corners == "none":
+        return pts[:0]
+    if cs.corners == "all":
+        return pts
+    world_z = (pts @ pose[:3, :3].T + pose[:3, 3])[:, 2]
+    on_bottom = world_z < world_z.min() + 1e-6
+    pts = pts[on_bottom]
+    if pt.active and cs.corners == "bottom_outer":
+        axis = np.asarray(pt.hinge_axis)
+        rel = b.vertices()[on_bottom] - np.asarray(pt.hinge_origin)
+        rel_perp = rel - np.outer(rel @ axis, axis)
+        # drop corners on the hinge plane (x = hinge x in the module frame)
+        pts = pts[np.abs(rel_perp[:, 0]) > 1e-9]
+    return pts
+
+
+def ground_clearance(morph, poses: Mapping, r: float) -> float:
+    """Lift (m) that puts the lowest corner sphere of any block on the ground.
+
+    ``poses`` maps each segment of ``morph`` to its 4x4 world pose; every corner counts.
+    """
+    lowest = np.inf
+    for p in morph.parts:
+        for seg, blocks in p.part_type.blocks.items():
+            t = poses[(p.name, seg)]
+            for b in blocks:
+                pts = contact_points(b, r) @ t[:3, :3].T + t[:3, 3]
+                lowest = min(lowest, float(pts[:, 2].min()))
+    return r - lowest
+
+
+# ---------------------------------------------------------------------- the contact law
+def add_ground(mbs, cs: ContactSettings) -> tuple[int, int]:
+    """Add the ground object and the centre marker of the ground sphere; their indices."""
+    ground = mbs.AddObject(eii.ObjectGround())
+    marker = mbs.AddMarker(
+        eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, -cs.ground_radius])
+    )
+    return ground, marker
+
+
+def add_corner_contact(
+    mbs, ground_marker: int, body: int, local: np.ndarray, cs: ContactSettings, cof: float
+) -> int:
+    """Add one corner sphere at ``local`` (body frame, m) of ``body``; the contact's index.
+
+    ``cof`` is the Coulomb coefficient of friction against the ground.
+    """
+    mk = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body, localPosition=list(local)))
+    nd = mbs.AddNode(
+        eii.NodeGenericData(numberOfDataCoordinates=4, initialCoordinates=[0.1, 0.0, 0.0, 0.0])
+    )
+    return mbs.AddObject(
+        eii.ObjectContactSphereSphere(
+            markerNumbers=[ground_marker, mk],
+            nodeNumber=nd,
+            spheresRadii=[cs.ground_radius, cs.sphere_radius],
+            dynamicFriction=cof,
+            frictionProportionalZone=cs.friction_regularization,
+            contactStiffness=cs.stiffness,
+            contactDamping=cs.damping,
+            impactModel=cs.impact_model,
+            restitutionCoefficient=cs.restitution,
+            minimumImpactVelocity=cs.minimum_impact_velocity,
+        )
+    )
+
+
+def contact_forces(mbs, contacts: list[int]) -> np.ndarray:
+    """Ground reaction force on each corner sphere, N, shape (n_contacts, 3)."""
+    # the connector reports the force on marker 0 (the ground sphere); negate for the robot
+    forces = -np.array([mbs.GetObjectOutput(c, _OV.Force) for c in contacts])
+    return forces.reshape(-1, 3)
+
+
+def max_penetration(mbs, contacts: list[int]) -> float:
+    """Largest corner penetration into the ground, m (0 if none touches)."""
+    gaps = [float(np.ravel(mbs.GetObjectOutput(c, _OV.DisplacementLocal))[0]) for c in contacts]
+    return float(max(0.0, -min(gaps))) if gaps else 0.0

@@ -1,0 +1,26 @@
+"""Exudyn, imported in its fast build (no range checks; the flag must precede the import).
+
+Every multibody module takes Exudyn from here: importing any ``exudyn`` module first would load
+the checked build, which runs slower and gives different round-off.
+"""
+
+from __future__ import annotations
+
+import sys
+
+sys.exudynFast = True
+import exudyn as exu  # noqa: E402
+import exudyn.itemInterface as eii  # noqa: E402
+from exudyn.advancedUtilities import CreateSymbolicUserFunction  # noqa: E402
+from exudyn.rigidBodyUtilities import RotationMatrix2EulerParameters  # noqa: E402
+from exudyn.utilities import InertiaCuboid, InertiaCylinder, RigidBodyInertia  # noqa: E402
+
+__all__ = [
+    "CreateSymbolicUserFunction",
+    "InertiaCuboid",
+    "InertiaCylinder",
+    "RigidBodyInertia",
+    "RotationMatrix2EulerParameters",
+    "eii",
+    "exu",
+]
