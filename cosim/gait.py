@@ -22,7 +22,7 @@ from oscillators import CpgNetwork, from_connection_graph
 
 from .errors import ScenarioError
 
-__all__ = ["DEFAULT_GAITS", "Gait", "default_gait", "load_gait"]
+__all__ = ["DEFAULT_GAITS", "Gait", "default_gait", "load_gait"]  # noqa: F822 (lazy)
 
 
 @dataclass(frozen=True)
@@ -128,26 +128,41 @@ class Gait:
         )
 
 
-#: Default gaits (module order of the morphology). The Y-bot gait was found by a random +
-#: local search on the real Exudyn plant; see docs/cosim.md.
-DEFAULT_GAITS: dict[str, Gait] = {
-    "ybot": Gait(
-        frequency=1.5,
-        amplitude=(0.121, 0.777, 0.39, 0.75),
-        offset=(-0.225, 0.023, 0.272, 0.177),
-        phase=(0.0, -5.039, -0.524, -1.591),
-    ),
-}
+def _default_gaits() -> dict[str, Gait]:
+    """The ``[cpg]`` gaits of the gait sets registered in :data:`multibody.GAITS`."""
+    from multibody import GAITS
+
+    out = {}
+    for name in GAITS.names():
+        gs = GAITS.make(name)
+        if gs.cpg is not None:
+            out[name] = Gait.from_mapping(gs.cpg, where=f"{gs.source}: cpg")
+    return out
+
+
+def __getattr__(name: str):
+    # DEFAULT_GAITS: built on first use, so that importing cosim does not import Exudyn
+    if name == "DEFAULT_GAITS":
+        return _default_gaits()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def default_gait(morphology_name: str, n_modules: int) -> Gait:
-    """The built-in gait for a morphology, or a travelling wave for any other robot.
+    """The morphology's CPG gait (its gait file's ``[cpg]``), else a travelling wave.
 
-    The fallback is 0.5 Hz, 0.5 rad amplitude, zero offsets, phases ``2 pi k / n``.
+    Default gaits are data beside the morphology files (``multibody/morphologies/
+    <name>.gaits.toml``, registered in :data:`multibody.GAITS`); the Y-bot's was found by a
+    random + local search on the real Exudyn plant (docs/cosim.md). The fallback is 0.5 Hz,
+    0.5 rad amplitude, zero offsets, phases ``2 pi k / n``.
     """
-    g = DEFAULT_GAITS.get(morphology_name)
-    if g is not None and len(g.amplitude) == n_modules:
-        return g
+    from multibody import GAITS
+
+    if morphology_name in GAITS:
+        gs = GAITS.make(morphology_name)
+        if gs.cpg is not None:
+            g = Gait.from_mapping(gs.cpg, where=f"{gs.source}: cpg")
+            if len(g.amplitude) == n_modules:
+                return g
     return Gait(
         frequency=0.5,
         amplitude=(0.5,) * n_modules,

@@ -1,12 +1,29 @@
 """Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
 
 import multibody._exudyn  # noqa: F401  (first: Exudyn's fast build)
-from multibody._gaits import GaitResult, SineGait, demo_gait, run_gait, validation_gaits
+from multibody._contact import CONTACT_MODELS
+from multibody._gaits import (
+    GAITS,
+    GaitResult,
+    GaitSet,
+    SineGait,
+    demo_gait,
+    load_gait_set,
+    parse_gait_set,
+    run_gait,
+    validation_gaits,
+)
 from multibody._icf import IcfResult, icf_experiment
-from multibody._loader import builtin_morphologies, load_morphology, parse_morphology
+from multibody._loader import (
+    MORPHOLOGIES,
+    builtin_morphologies,
+    load_morphology,
+    parse_morphology,
+)
 from multibody._monitor import TRACE_COLUMNS, CrawlTrace, monitored_crawl
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_module, yamor_module
+from multibody._registry import Registry
 from multibody._render import Recording, RenderSettings, render_clip, save_animation
 from multibody._sensors import PotentiometerModel, Sensors
 from multibody._settings import CONTACT_PRESETS, ContactSettings, SimSettings, SolverSettings
@@ -14,7 +31,12 @@ from multibody._sim import RobotSim, build_robot
 from multibody.errors import MorphologyError, MultibodyError, SettingsError, SimulationDiverged
 
 __all__ = [
+    "CONTACT_MODELS",
     "CONTACT_PRESETS",
+    "GAITS",
+    "GaitSet",
+    "MORPHOLOGIES",
+    "Registry",
     "Connection",
     "ContactSettings",
     "CrawlTrace",
@@ -43,8 +65,10 @@ __all__ = [
     "builtin_morphologies",
     "demo_gait",
     "icf_experiment",
+    "load_gait_set",
     "load_morphology",
     "monitored_crawl",
+    "parse_gait_set",
     "parse_morphology",
     "render_clip",
     "run_gait",

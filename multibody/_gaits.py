@@ -1,15 +1,29 @@
-"""Open-loop sinusoidal gaits for checks, examples and benchmarks (thesis eq. 3.1)."""
+"""Open-loop sinusoidal gaits (thesis eq. 3.1) and the per-morphology gait files.
+
+A morphology's gaits live beside its description: ``morphologies/<name>.gaits.toml`` holds
+``[[validation]]`` entries (1 Hz crawls that validate the solver settings, as
+:class:`SineGait`) and optionally a ``[cpg]`` table (the CPG controller's default gait, read
+by ``cosim``). Shipped files are registered in :data:`GAITS` under the morphology's name.
+"""
 
 from __future__ import annotations
 
 import time
+import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import partial
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
 from multibody._morphology import Morphology
+from multibody._registry import Registry
 from multibody._sim import RobotSim
 from multibody.errors import SettingsError
+
+_GAIT_SUFFIX = ".gaits.toml"
 
 
 @dataclass(frozen=True)
@@ -113,35 +127,117 @@ def run_gait(
     )
 
 
+@dataclass(frozen=True)
+class GaitSet:
+    """The gaits of one morphology, read from its gait file.
+
+    Attributes
+    ----------
+    morphology : str
+        Name of the morphology (joint order of the gaits).
+    validation : tuple of SineGait
+        Open-loop crawls that validate settings on this robot (may be empty).
+    cpg : dict or None
+        The CPG controller's default gait as plain data (``frequency`` Hz, ``amplitude``,
+        ``offset``, ``phase`` rad per module, ...), interpreted by ``cosim.Gait``.
+    source : str
+        Where it was read from.
+    """
+
+    morphology: str
+    validation: tuple[SineGait, ...] = ()
+    cpg: Mapping[str, object] | None = None
+    source: str = "<memory>"
+
+
+def parse_gait_set(data: Mapping, morphology: str, source: str = "<memory>") -> GaitSet:
+    """Validate a parsed gait file (``[[validation]]`` entries, ``[cpg]`` table).
+
+    Parameters
+    ----------
+    data : mapping
+        Parsed TOML content.
+    morphology : str
+        Name of the robot the gaits drive.
+    source : str
+        Where it came from, for messages.
+
+    Returns
+    -------
+    GaitSet
+    """
+    unknown = set(data) - {"validation", "cpg"}
+    if unknown:
+        raise SettingsError(f"{source}: unknown keys {sorted(unknown)}; known: cpg, validation")
+    raw = data.get("validation", [])
+    if not isinstance(raw, list):
+        raise SettingsError(f"{source}: 'validation' must be an array of tables [[validation]]")
+    gaits = []
+    for i, g in enumerate(raw):
+        where = f"{source}: validation[{i}]"
+        if not isinstance(g, Mapping) or not {"amplitude", "phase"} <= set(g):
+            raise SettingsError(f"{where}: needs 'amplitude' and 'phase' (rad), got {g!r}")
+        bad = set(g) - {"name", "frequency", "amplitude", "phase", "offset"}
+        if bad:
+            raise SettingsError(f"{where}: unknown keys {sorted(bad)}")
+        try:
+            amp = tuple(float(x) for x in g["amplitude"])
+            phase = tuple(float(x) for x in g["phase"])
+            offset = tuple(float(x) for x in g.get("offset", ()))
+            freq = float(g.get("frequency", 1.0))
+        except (TypeError, ValueError) as exc:
+            raise SettingsError(f"{where}: amplitude, phase, offset need numbers ({exc})") from None
+        if len(phase) != len(amp) or (offset and len(offset) != len(amp)):
+            raise SettingsError(f"{where}: amplitude, phase and offset need equal lengths")
+        gaits.append(SineGait(amp, phase, freq, offset, str(g.get("name", f"gait {i}"))))
+    cpg = data.get("cpg")
+    if cpg is not None and not isinstance(cpg, Mapping):
+        raise SettingsError(f"{source}: 'cpg' must be a table [cpg]")
+    return GaitSet(morphology, tuple(gaits), None if cpg is None else dict(cpg), source)
+
+
+def load_gait_set(path: str | Path, morphology: str | None = None) -> GaitSet:
+    """Read a gait file; ``morphology`` defaults to the file name before ``.gaits.toml``."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SettingsError(f"gait file {str(p)!r}: cannot read it ({exc})") from None
+    name = morphology or p.name.removesuffix(_GAIT_SUFFIX).removesuffix(".toml")
+    return _parse_text(text, name, str(p))
+
+
+def _parse_text(text: str, morphology: str, source: str) -> GaitSet:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SettingsError(f"{source}: cannot parse: {exc}") from None
+    return parse_gait_set(data, morphology, source)
+
+
+def _load_builtin(name: str) -> GaitSet:
+    res = resources.files("multibody") / "morphologies" / f"{name}{_GAIT_SUFFIX}"
+    return _parse_text(res.read_text(encoding="utf-8"), name, f"multibody/morphologies/{res.name}")
+
+
+#: Gait sets by morphology name; every shipped ``<name>.gaits.toml`` is registered.
+GAITS: Registry[GaitSet] = Registry("gait set", SettingsError)
+for _res in (resources.files("multibody") / "morphologies").iterdir():
+    if _res.name.endswith(_GAIT_SUFFIX):
+        _name = _res.name.removesuffix(_GAIT_SUFFIX)
+        GAITS.register(_name, partial(_load_builtin, _name))
+
+
 def validation_gaits(name: str) -> tuple[SineGait, ...]:
     """Four or more distinct 1 Hz crawling gaits used to validate settings on ``name``.
 
-    Defined for ``minibot``, ``ybot`` and ``lizard`` (phases after the thesis' descriptions).
+    Read from the gait set registered in :data:`GAITS` (shipped: ``minibot``, ``ybot`` and
+    ``lizard``, phases after the thesis' descriptions).
     """
-    q = np.pi / 2
-    if name == "minibot":
-        return tuple(
-            SineGait((0.7, 0.7), (0.0, ph), 1.0, name=f"phase {ph:+.2f}")
-            for ph in (2.0, -2.0, 2.5, -2.5)
-        )
-    if name == "ybot":
-        # heads in phase, phase growing towards the tail (thesis 3.1.4) and reversed
-        out = []
-        for ph in (np.pi / 3, -np.pi / 3, q, -q):
-            out.append(
-                SineGait((0.6, 0.6, 0.6, 0.6), (0.0, 0.0, ph, 2 * ph), 1.0, name=f"wave {ph:+.2f}")
-            )
-        return tuple(out)
-    if name == "lizard":
-        # limbs 1-4, spines 1-2 (joint order limb_1, limb_2, spine_1, spine_2, limb_3, limb_4)
-        amp = (0.6, 0.6, 0.4, 0.4, 0.6, 0.6)
-        return (
-            SineGait(amp, (0.0, 0.0, q, q, np.pi, np.pi), 1.0, name="bound"),
-            SineGait(amp, (np.pi, np.pi, q, q, 0.0, 0.0), 1.0, name="bound reversed"),
-            SineGait(amp, (0.0, q, np.pi, 3 * q, 0.0, q), 1.0, name="wave"),
-            SineGait(amp, (0.0, -q, -np.pi, -3 * q, 0.0, -q), 1.0, name="wave reversed"),
-        )
-    raise SettingsError(f"no validation gaits for {name!r}; known: minibot, ybot, lizard")
+    gaits = GAITS.make(name).validation
+    if not gaits:
+        raise SettingsError(f"gait set {name!r} has no validation gaits")
+    return gaits
 
 
 def demo_gait(morph: Morphology) -> SineGait:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import tomllib
 from collections import deque
+from functools import partial
 from importlib import resources
 from pathlib import Path
 
@@ -14,16 +15,35 @@ import yaml
 from multibody._geometry import obb_overlap
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import make_part_type
+from multibody._registry import Registry
 from multibody.errors import MorphologyError
 
 _TOP_KEYS = {"name", "description", "marker", "types", "parts", "modules", "connections"}
 _OVERLAP_TOL = 1e-3  # m; boxes are shrunk by this before the overlap test
 
 
+def _shipped() -> list[str]:
+    root = resources.files("multibody") / "morphologies"
+    # <name>.toml; <name>.gaits.toml beside it holds the robot's gaits (multibody._gaits)
+    return sorted(
+        p.name[:-5] for p in root.iterdir() if p.name.endswith(".toml") and "." not in p.name[:-5]
+    )
+
+
 def builtin_morphologies() -> tuple[str, ...]:
     """Names of the morphology files shipped with the package."""
-    root = resources.files("multibody") / "morphologies"
-    return tuple(sorted(p.name[:-5] for p in root.iterdir() if p.name.endswith(".toml")))
+    return tuple(_shipped())
+
+
+def _load_builtin(name: str) -> Morphology:
+    res = resources.files("multibody") / "morphologies" / f"{name}.toml"
+    return _parse_text(res.read_text(encoding="utf-8"), f"multibody/morphologies/{name}.toml")
+
+
+#: Morphologies by name (``load_morphology(NAME)``); every shipped file is registered.
+MORPHOLOGIES: Registry[Morphology] = Registry("morphology", MorphologyError)
+for _name in _shipped():
+    MORPHOLOGIES.register(_name, partial(_load_builtin, _name))
 
 
 def _nth_line(text: str, header: str, index: int) -> int | None:
@@ -42,8 +62,8 @@ def load_morphology(name_or_path: str | Path) -> Morphology:
     Parameters
     ----------
     name_or_path : str or Path
-        A built-in name (see :func:`builtin_morphologies`, e.g. ``"ybot"``) or a path to a
-        ``.toml``, ``.yaml`` or ``.yml`` file.
+        A name registered in :data:`MORPHOLOGIES` (every built-in, e.g. ``"ybot"``) or a path
+        to a ``.toml``, ``.yaml`` or ``.yml`` file.
 
     Returns
     -------
@@ -56,7 +76,23 @@ def load_morphology(name_or_path: str | Path) -> Morphology:
         overlapping parts, rotation off the allowed grid, inconsistent loop. The message names
         the file, the line or key and the offending value.
     """
-    text, source, is_yaml = _read(name_or_path)
+    p = Path(name_or_path)
+    if p.suffix.lower() in {".toml", ".yaml", ".yml"} or p.exists():
+        if not p.is_file():
+            raise MorphologyError(f"morphology file {str(p)!r} does not exist")
+        return _parse_text(
+            p.read_text(encoding="utf-8"), str(p), p.suffix.lower() in {".yaml", ".yml"}
+        )
+    name = str(name_or_path)
+    if name not in MORPHOLOGIES:
+        raise MorphologyError(
+            f"unknown morphology {name!r}: not a file and not a registered name; registered: "
+            f"{', '.join(MORPHOLOGIES.names())}"
+        )
+    return MORPHOLOGIES.make(name)
+
+
+def _parse_text(text: str, source: str, is_yaml: bool = False) -> Morphology:
     try:
         data = yaml.safe_load(text) if is_yaml else tomllib.loads(text)
     except (tomllib.TOMLDecodeError, yaml.YAMLError) as exc:
@@ -64,22 +100,6 @@ def load_morphology(name_or_path: str | Path) -> Morphology:
     if not isinstance(data, dict):
         raise MorphologyError(f"{source}: top level must be a table/mapping, got {type(data)}")
     return parse_morphology(data, source, text if not is_yaml else "")
-
-
-def _read(name_or_path: str | Path) -> tuple[str, str, bool]:
-    p = Path(name_or_path)
-    if p.suffix.lower() in {".toml", ".yaml", ".yml"} or p.exists():
-        if not p.is_file():
-            raise MorphologyError(f"morphology file {str(p)!r} does not exist")
-        return p.read_text(encoding="utf-8"), str(p), p.suffix.lower() in {".yaml", ".yml"}
-    name = str(name_or_path)
-    res = resources.files("multibody") / "morphologies" / f"{name}.toml"
-    if not res.is_file():
-        raise MorphologyError(
-            f"unknown morphology {name!r}: not a file and not one of the built-in names "
-            f"{list(builtin_morphologies())}"
-        )
-    return res.read_text(encoding="utf-8"), f"multibody/morphologies/{name}.toml", False
 
 
 def parse_morphology(data: dict, source: str = "<memory>", text: str = "") -> Morphology:

@@ -35,6 +35,11 @@ class Registry(Generic[T]):
             raise self.error(f"{self.kind} {name!r} is already registered")
         self._entries[name] = entry
 
+    def unregister(self, name: str) -> None:
+        """Remove ``name`` (unknown names are an error, listing the valid ones)."""
+        self.entry(name)
+        del self._entries[name]
+
     def make(self, name: str, **kwargs: object) -> T:
         """Call the entry registered as ``name`` with ``kwargs``."""
         return self.entry(name)(**kwargs)

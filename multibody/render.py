@@ -12,10 +12,11 @@ import argparse
 import sys
 from collections.abc import Sequence
 
+from multibody._contact import CONTACT_MODELS
 from multibody._gaits import SineGait, demo_gait
 from multibody._loader import load_morphology
 from multibody._render import RenderSettings, render_clip
-from multibody._settings import CONTACT_PRESETS, SimSettings
+from multibody._settings import SimSettings
 from multibody.errors import MultibodyError, SettingsError
 
 
@@ -44,13 +45,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="python -m multibody.render",
         description="Simulate a robot configuration and render it to a GIF, MP4 or PNG frames.",
     )
-    ap.add_argument("robot", help="shipped morphology name (e.g. ybot) or a TOML/YAML file")
+    ap.add_argument("robot", help="registered morphology name (e.g. ybot) or a TOML/YAML file")
     ap.add_argument("-o", "--output", required=True, help="clip.gif, clip.mp4 or a folder")
     ap.add_argument("--duration", default="3s", help="simulated time, e.g. 3s (default 3s)")
     ap.add_argument("--still", action="store_true", help="zero set-points instead of a gait")
     ap.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
     ap.add_argument("--cof", type=float, default=0.8, help="ground friction coefficient")
-    ap.add_argument("--contact", default="default", choices=sorted(CONTACT_PRESETS))
+    ap.add_argument("--contact", default="default", choices=CONTACT_MODELS.names())
     args = ap.parse_args(argv)
     try:
         morph = load_morphology(args.robot)
