@@ -52,7 +52,7 @@ class ContactSettings:
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
         angles (on the 12 validation gaits the same crawls as every corner);
         ``"bottom_outer"``: the same without a module's inner corners on its hinge plane
-        (fewer contacts, crawls up to 45 % off; the default before version 0.2);
+        (fewer contacts, crawls up to 45 % off; the default of version 0.1);
         ``"all"``: every block vertex (robots that roll or flip); ``"none"``: no ground
         contact (rigs).
     """

@@ -13,12 +13,12 @@ __all__ = ["CONTACT_PRESETS", "ContactSettings", "SimSettings", "SolverSettings"
 
 @dataclass(frozen=True)
 class SolverSettings:
-    """Generalized-alpha settings (the levers measured in ENGINES.md).
+    """Generalized-alpha settings.
 
-    The defaults (2 ms, spectral radius 0.5, relative tolerance 1e-2) were chosen by measuring
-    CPU time and the crawl distance against :meth:`SimSettings.reference` on the validation gaits
-    of Minibot, Y-bot and Lizard (``docs/multibody.md``, performance); the numerical damping of
-    the lower spectral radius cuts the Newton iterations at contact and servo kinks by ~40 %.
+    The defaults (2 ms, spectral radius 0.5, relative tolerance 1e-2) keep the crawl distance
+    within 10 % of :meth:`SimSettings.reference` on the validation gaits of Minibot, Y-bot and
+    Lizard at the lowest CPU time (``docs/multibody.md``); the numerical damping of the lower
+    spectral radius cuts the Newton iterations at contact and servo kinks by ~40 %.
 
     Parameters
     ----------
@@ -45,13 +45,11 @@ class SolverSettings:
     dense : bool
         Use the EigenDense linear solver (fast for these small systems).
     reuse_jacobian : bool
-        Keep the modified-Newton Jacobian from one :meth:`RobotSim.advance` to the next (Exudyn
-        recomputes it at the start of every ``SolveSteps`` call, ~0.5 ms for the Y-bot, i.e.
-        once per 10 ms set-point interval); it is still updated whenever the step size changed,
-        an item requests it (contact state switch) or Newton contracts too slowly. +10-35 %
-        speed; the validation gaits and the 100 s crawls pass with it. (It once made the 20 s
-        default Y-bot run fail at 12.55 s; :meth:`RobotSim.advance` now solves such a failed
-        interval again with a fresh solver.)
+        Keep the modified-Newton Jacobian from one :meth:`RobotSim.advance` to the next
+        instead of recomputing it at every set-point interval (~0.5 ms for the Y-bot); it is
+        still updated when the step size changes, an item requests it (contact state switch)
+        or Newton contracts too slowly. +10-35 % speed; the validation gaits and the 100 s
+        crawls pass with it.
     """
 
     step_size: float = 2.0e-3

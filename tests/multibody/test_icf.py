@@ -38,7 +38,7 @@ def test_tripod_icf_example_and_friction(tmp_path, load_example):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="known (docs/multibody.md, ICF): with contact on the whole bottom face and bounded "
+    reason="known (docs/notes/multibody-icf.md): with contact on the whole bottom face and bounded "
     "contact damping, M3 is loaded as much anti-phase as in phase (20 s: angle SD 0.19 vs "
     "0.19 deg, torque peaks 21 vs 24 mN m); the thesis' 'in phase > anti-phase' held only "
     "with the hinge-plane corners missing",
