@@ -23,7 +23,7 @@ from oscillators import CpgNetwork, from_connection_graph
 
 from .errors import ScenarioError
 
-__all__ = ["DEFAULT_GAITS", "Gait", "default_gait", "load_gait"]
+__all__ = ["DEFAULT_GAITS", "Gait", "default_gait", "load_gait"]  # noqa: F822 (lazy)
 
 
 @dataclass(frozen=True)
@@ -156,28 +156,41 @@ def _is_number(v) -> bool:
     return isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
 
 
-#: Default gaits (module order of the morphology). The Y-bot gait is mirror-symmetric (both
-#: heads alike) and was found by ``examples/53_search_straight_ybot.py`` under the 0.2 contact
-#: with the run command's settings (50 ms delay, seeded random initial phases): 92.5 cm in
-#: 20 s, lateral drift 0.4 % of the distance, heading drift 0.01 rad. See docs/cosim.md.
-DEFAULT_GAITS: dict[str, Gait] = {
-    "ybot": Gait(
-        frequency=2.0,
-        amplitude=(0.488, 0.488, 0.817, 0.313),
-        offset=(-0.213, -0.213, 0.5, -0.5),
-        phase=(0.0, 0.0, -1.316, -2.795),
-    ),
-}
+def _default_gaits() -> dict[str, Gait]:
+    """The ``[cpg]`` gaits of the gait sets registered in :data:`multibody.GAITS`."""
+    from multibody import GAITS
+
+    out = {}
+    for name in GAITS.names():
+        gs = GAITS.make(name)
+        if gs.cpg is not None:
+            out[name] = Gait.from_mapping(gs.cpg, where=f"{gs.source}: cpg")
+    return out
+
+
+def __getattr__(name: str):
+    # DEFAULT_GAITS: built on first use, so that importing cosim does not import Exudyn
+    if name == "DEFAULT_GAITS":
+        return _default_gaits()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def default_gait(morphology_name: str, n_modules: int) -> Gait:
-    """The built-in gait for a morphology, or a travelling wave for any other robot.
+    """The morphology's CPG gait (its gait file's ``[cpg]``), else a travelling wave.
 
-    The fallback is 0.5 Hz, 0.5 rad amplitude, zero offsets, phases ``2 pi k / n``.
+    Default gaits are data beside the morphology files (``multibody/morphologies/
+    <name>.gaits.toml``, registered in :data:`multibody.GAITS`); the Y-bot's was found by a
+    random + local search on the real Exudyn plant (docs/cosim.md). The fallback is 0.5 Hz,
+    0.5 rad amplitude, zero offsets, phases ``2 pi k / n``.
     """
-    g = DEFAULT_GAITS.get(morphology_name)
-    if g is not None and len(g.amplitude) == n_modules:
-        return g
+    from multibody import GAITS
+
+    if morphology_name in GAITS:
+        gs = GAITS.make(morphology_name)
+        if gs.cpg is not None:
+            g = Gait.from_mapping(gs.cpg, where=f"{gs.source}: cpg")
+            if len(g.amplitude) == n_modules:
+                return g
     return Gait(
         frequency=0.5,
         amplitude=(0.5,) * n_modules,
