@@ -6,13 +6,15 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("oscillators", "multibody", "cosim", "identification", "hardware")
+PACKAGES = ("loco_io", "oscillators", "multibody", "cosim", "identification", "hardware")
+FOUNDATION = {"loco_io"}  # imports no project package; every package may import it
 ALLOWED = {
-    "oscillators": set(),
-    "multibody": set(),
-    "identification": set(),
-    "hardware": {"identification"},
-    "cosim": {"oscillators", "multibody", "identification", "hardware"},
+    "loco_io": set(),
+    "oscillators": FOUNDATION,
+    "multibody": FOUNDATION,
+    "identification": FOUNDATION,
+    "hardware": FOUNDATION | {"identification"},
+    "cosim": FOUNDATION | {"oscillators", "multibody", "identification", "hardware"},
 }
 
 

@@ -1,0 +1,13 @@
+"""Exceptions of :mod:`loco_io`; every one derives from :class:`LocoIOError`."""
+
+from __future__ import annotations
+
+__all__ = ["DurationError", "LocoIOError"]
+
+
+class LocoIOError(Exception):
+    """Base class of every error raised by :mod:`loco_io`."""
+
+
+class DurationError(LocoIOError, ValueError):
+    """A duration cannot be read, or is negative or not finite."""
