@@ -1,21 +1,18 @@
-"""Parse durations such as ``50ms``, ``0.05s``, ``2min`` and turn seconds into integer ticks."""
+"""Durations such as ``50ms``, ``0.05s``, ``2min`` (syntax of :mod:`loco_io`) and ticks."""
 
 from __future__ import annotations
 
-import math
-import re
+from loco_io import durations as _durations
 
 from .errors import DurationError
 
 __all__ = ["ACCEPTED_FORMS", "parse_duration", "to_ticks"]
 
-_UNITS = {"us": 1e-6, "ms": 1e-3, "s": 1.0, "min": 60.0, "h": 3600.0}
-_PATTERN = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(us|ms|s|min|h)\s*$")
-ACCEPTED_FORMS = "a number followed by a unit: 250us, 50ms, 0.05s, 2min, 1h (no sign)"
+ACCEPTED_FORMS = _durations.ACCEPTED_FORMS
 
 
 def parse_duration(text: str | float | int, what: str = "duration") -> float:
-    """Duration in seconds from a string with a unit, or a plain number of seconds.
+    """Duration in seconds: :func:`loco_io.parse_duration` raising :class:`cosim.DurationError`.
 
     Parameters
     ----------
@@ -35,20 +32,10 @@ def parse_duration(text: str | float | int, what: str = "duration") -> float:
     DurationError
         Malformed text; the message lists the accepted forms.
     """
-    if isinstance(text, bool):
-        raise DurationError(f"{what}: expected a duration, got the boolean {text!r}")
-    if isinstance(text, int | float):
-        value = float(text)
-    else:
-        m = _PATTERN.match(str(text))
-        if m is None:
-            raise DurationError(
-                f"{what}: cannot read {text!r} as a duration; accepted forms: {ACCEPTED_FORMS}"
-            )
-        value = float(m.group(1)) * _UNITS[m.group(2)]
-    if not math.isfinite(value) or value < 0:
-        raise DurationError(f"{what}: duration must be finite and >= 0 s, got {text!r}")
-    return value
+    try:
+        return _durations.parse_duration(text, what)
+    except _durations.DurationError as exc:
+        raise DurationError(str(exc)) from None
 
 
 def to_ticks(seconds: float, tick: float, what: str = "duration") -> int:

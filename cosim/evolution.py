@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
+
 from .errors import EvolutionError
 from .result import dump_json
 
@@ -369,6 +371,8 @@ def evolve(
     """
     settings = settings or EvolutionSettings()
     path = None if checkpoint is None else Path(checkpoint)
+    if path is not None:
+        loco_io.clean_stale_temporaries(path.parent)
     if path is not None and path.exists():
         evo = GeneticEvolution.from_dict(json.loads(path.read_text()), where=str(path))
         for what, mine, theirs in (

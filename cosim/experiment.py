@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
+
 from .adapters import RobotPlant, distributed_cpg
 from .adapters.controller import ControllerComponent
 from .errors import ScenarioError
@@ -222,9 +224,10 @@ def _out_folder(cfg: RunConfig) -> Path:
         runs.mkdir(exist_ok=True)
         ignore = runs / ".gitignore"
         if not ignore.exists():  # keep default run folders out of version control
-            ignore.write_text("# written by cosim.run: run outputs are not versioned\n*\n")
+            loco_io.write_text(ignore, "# written by cosim.run: run outputs are not versioned\n*\n")
         folder = runs / datetime.now().strftime("%Y%m%d-%H%M%S-%f")
     folder.mkdir(parents=True, exist_ok=True)
+    loco_io.clean_stale_temporaries(folder)
     return folder
 
 

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
 from oscillators import CpgNetwork, chain
 
 from .errors import EvolutionError
@@ -196,6 +197,8 @@ class _Log:
         self.path, self.kind, self.meta = path, kind, meta
         self.entries: list[dict] = []
         self.replay: list[dict] = []
+        if path is not None:
+            loco_io.clean_stale_temporaries(path.parent)
         if path is not None and path.exists():
             data = json.loads(path.read_text())
             if data.get("kind") != kind or data.get("meta") != meta:

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
+
 from .result import atomic_write_text, dump_json
 
 __all__ = ["write_outputs"]
@@ -100,11 +102,9 @@ def _plots(folder: Path, head: list[str], table: np.ndarray, info: dict) -> dict
 def _save(fig, path: Path) -> str:
     import matplotlib.pyplot as plt
 
-    tmp = path.with_name(f".{path.name}.tmp.png")
     fig.tight_layout()
-    fig.savefig(tmp, dpi=100)
+    loco_io.save_figure(fig, path, dpi=100)
     plt.close(fig)
-    tmp.replace(path)
     return str(path)
 
 

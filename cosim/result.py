@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+import loco_io
 
 __all__ = ["CosimResult", "atomic_write_bytes", "atomic_write_text"]
 
@@ -57,13 +56,7 @@ class CosimResult:
         for a, (t, v) in self.signals.items():
             arrays[f"{a}__t"] = t
             arrays[a] = v
-        path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz")
-        os.close(fd)
-        with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
-        os.replace(tmp, path)
-        return path
+        return loco_io.write_npz(path, arrays)
 
     def summary(self) -> dict:
         """JSON-ready statistics (no signals)."""
@@ -76,30 +69,15 @@ class CosimResult:
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file and :func:`os.replace`."""
-    return atomic_write_bytes(path, text.encode())
+    """Write ``text`` to ``path`` atomically (:func:`loco_io.write_text`)."""
+    return loco_io.write_text(path, text)
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file and :func:`os.replace`."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "wb") as fh:
-        fh.write(data)
-    os.replace(tmp, path)
-    return path
+    """Write ``data`` to ``path`` atomically (:func:`loco_io.write_bytes`)."""
+    return loco_io.write_bytes(path, data)
 
 
 def dump_json(path: str | Path, obj: object) -> Path:
     """Write ``obj`` as indented JSON atomically (numpy scalars/arrays converted)."""
-    return atomic_write_text(path, json.dumps(obj, indent=2, default=_np_default))
-
-
-def _np_default(o: object):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+    return loco_io.write_json(path, obj)

@@ -5,25 +5,12 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-
-def _atomic(path: Path, write: Callable[[str], None]) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+import loco_io
 
 
 def _plain(o):
@@ -34,33 +21,31 @@ def _plain(o):
     raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
+def _folder(path: Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 def save_json(path: Path, data: dict) -> Path:
     """Write ``data`` as indented JSON, atomically."""
-
-    def write(tmp: str) -> None:
-        with open(tmp, "w") as fh:
-            json.dump(data, fh, indent=2, default=_plain)
-
-    return _atomic(Path(path), write)
+    return loco_io.write_json(_folder(path), data, default=_plain)
 
 
 def save_csv(path: Path, header: list[str], rows) -> Path:
     """Write a header and rows (sequences of values) as CSV, atomically."""
-
-    def write(tmp: str) -> None:
-        with open(tmp, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(header)
-            w.writerows(rows)
-
-    return _atomic(Path(path), write)
+    with loco_io.open_atomic(_folder(path)) as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+    return Path(path)
 
 
 def save_figure(fig, path: Path) -> Path:
     """Save a matplotlib figure as PNG, atomically, and close it."""
     import matplotlib.pyplot as plt
 
-    _atomic(Path(path), lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
+    loco_io.save_figure(fig, _folder(path), dpi=120, format="png")
     plt.close(fig)
     return Path(path)
 
@@ -74,6 +59,7 @@ def cli(run: Callable[..., dict], description: str) -> None:
     ap.add_argument("--out", type=Path, default=Path("out") / run.__module__)
     ap.add_argument("--short", action="store_true", help="short run (used by the tests)")
     args = ap.parse_args()
+    loco_io.clean_stale_temporaries(args.out)
     summary = run(args.out, short=args.short)
     print(json.dumps(summary, indent=2, default=_plain))
 

@@ -8,13 +8,13 @@ PNG files), usable by any caller that supplies a figure and a draw function.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+import loco_io
 from multibody._gaits import SineGait, demo_gait
 from multibody._morphology import Morphology
 from multibody._settings import SimSettings
@@ -236,20 +236,17 @@ def save_animation(
             )
         writer_cls = animation.PillowWriter if suffix == ".gif" else animation.FFMpegWriter
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.stem}.tmp{suffix}")
         writer = writer_cls(fps=fps)
-        with writer.saving(fig, str(tmp), dpi=fig.dpi):
+        with loco_io.atomic_path(path) as tmp, writer.saving(fig, str(tmp), dpi=fig.dpi):
             for k in range(n_frames):
                 draw(k)
                 writer.grab_frame()
-        os.replace(tmp, path)
         return path
     path.mkdir(parents=True, exist_ok=True)
+    loco_io.clean_stale_temporaries(path)
     for k in range(n_frames):
         draw(k)
-        tmp = path / f".frame_{k:05d}.tmp.png"
-        fig.savefig(tmp, dpi=fig.dpi)
-        os.replace(tmp, path / f"frame_{k:05d}.png")
+        loco_io.save_figure(fig, path / f"frame_{k:05d}.png", dpi=fig.dpi)
     return path
 
 

@@ -24,6 +24,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+import loco_io
+
 from .errors import CompilationError, CompilerNotFoundError
 
 __all__ = [
@@ -321,7 +323,7 @@ def _build(src: str, lib: Path, compiler: str, options: CompileOptions) -> None:
                 f"compiling {lib.stem} with {compiler} failed (exit {proc.returncode}):\n"
                 f"{proc.stderr.strip()[:2000]}"
             )
-        os.replace(out, lib)
+        loco_io.move_into_place(out, lib)
 
 
 class BufferedCall:

@@ -88,8 +88,11 @@ def _run(a: argparse.Namespace) -> int:
         import matplotlib
 
         matplotlib.use("Agg")
+        import loco_io
+
         from .analysis import plot_cpg_run
 
-        plot_cpg_run(net, tr.t, tr.y, title=f"{a.graph}, N = {net.n}").savefig(a.plot, dpi=120)
+        fig = plot_cpg_run(net, tr.t, tr.y, title=f"{a.graph}, N = {net.n}")
+        loco_io.save_figure(fig, a.plot, dpi=120)
         print(f"wrote {a.plot}")
     return 0

@@ -12,7 +12,6 @@ outputs, states (local) and the internal step ``dt`` (fixed). ``fmi2DoStep`` tak
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import tempfile
@@ -24,6 +23,8 @@ from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import casadi as ca
+
+import loco_io
 
 from ..errors import FmuError
 
@@ -282,11 +283,10 @@ def export_fmu(model: FmuModel, path: str | Path, compiler: str = "gcc") -> Path
         if proc.returncode != 0:
             raise FmuError(f"compiling the FMU {model.identifier} failed:\n{proc.stderr[:3000]}")
         (root / "modelDescription.xml").write_text(_xml(model, guid, src_name))
-        fd, tmp_zip = tempfile.mkstemp(dir=path.parent or ".", suffix=".fmu.tmp")
-        os.close(fd)
-        with zipfile.ZipFile(tmp_zip, "w", zipfile.ZIP_DEFLATED) as z:
+        with loco_io.atomic_path(path) as tmp_zip, zipfile.ZipFile(
+            tmp_zip, "w", zipfile.ZIP_DEFLATED
+        ) as z:
             for f in sorted(root.rglob("*")):
                 if f.is_file():
                     z.write(f, f.relative_to(root).as_posix())
-        os.replace(tmp_zip, path)
     return path
