@@ -24,15 +24,13 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from scipy.optimize import brentq
 
-from identification import (
-    CalibrationConfig,
+from identification.calibration import CalibrationConfig, fit_calibration
+from identification.io import synthesize_sweeps, synthesize_trace
+from identification.kalman import (
     filter_trace,
-    fit_calibration,
     innovation_log_likelihood,
     run_filter,
     sinusoidal_model,
-    synthesize_sweeps,
-    synthesize_trace,
 )
 
 

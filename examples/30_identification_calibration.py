@@ -16,17 +16,15 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_json
 
-from identification import (
-    CalibrationConfig,
+from identification.calibration import CalibrationConfig, calibration_residuals, fit_calibration
+from identification.io import (
     SynthSweepConfig,
-    calibration_residuals,
-    fit_calibration,
     read_sweeps_csv,
-    residual_sd_by_position,
     synthesize_sweeps,
     write_sweeps_csv,
     write_table_csv,
 )
+from identification.noise import residual_sd_by_position
 from identification.plots import plot_calibration
 
 

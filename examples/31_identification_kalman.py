@@ -15,18 +15,9 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_json
 
-from identification import (
-    CalibrationConfig,
-    SineMotion,
-    TraceFilterConfig,
-    filter_trace,
-    fit_calibration,
-    nis_test,
-    run_filter,
-    synthesize_sweeps,
-    synthesize_trace,
-    write_table_csv,
-)
+from identification.calibration import CalibrationConfig, fit_calibration
+from identification.io import SineMotion, synthesize_sweeps, synthesize_trace, write_table_csv
+from identification.kalman import TraceFilterConfig, filter_trace, nis_test, run_filter
 from identification.plots import plot_filter
 
 

@@ -18,15 +18,9 @@ import numpy as np
 from _common import cli, save_figure, save_json
 from matplotlib.figure import Figure
 
-from identification import (
-    ServoModel,
-    ServoResponse,
-    analyse_cpg_amplitude,
-    cpg_amplitude_step,
-    cpg_amplitude_system,
-    fit_servo_model,
-    write_table_csv,
-)
+from identification.io import write_table_csv
+from identification.servo import ServoModel, ServoResponse, fit_servo_model
+from oscillators.analysis import analyse_cpg_amplitude, cpg_amplitude_step, cpg_amplitude_system
 
 
 def _servo_part(out_dir: Path, short: bool, rng: np.random.Generator) -> dict:

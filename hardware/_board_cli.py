@@ -11,7 +11,8 @@ from collections.abc import Sequence
 from hardware._board_config import REPORTS, BoardConfig, parse_addresses
 from hardware.errors import HardwareError
 from hardware.transport import PtyChannel, SocketServerChannel
-from identification import Calibration, IdentificationError
+from identification import IdentificationError
+from identification.calibration import Calibration
 
 USAGE = """Run a simulated servo board until interrupted (Ctrl-C / SIGTERM) or --duration ends.
 

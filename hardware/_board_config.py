@@ -8,7 +8,7 @@ from typing import Protocol
 
 from hardware.errors import ConfigError
 from hardware.protocol import UINT32_MOD
-from identification import ServoModel
+from identification.servo import ServoModel
 
 REPORTS = ("deg", "counts")
 
@@ -35,7 +35,7 @@ class BoardConfig:
     ----------
     addresses : tuple of int
         Servo addresses (unique, 0-255).
-    servo : identification.ServoModel
+    servo : identification.servo.ServoModel
         Dynamics of every servo (rate limit in deg/s).
     initial_angle_deg : float
         Angle of every servo at start (deg), also the first target.
@@ -116,13 +116,13 @@ class ServoPlant(Protocol):
 
 
 class ServoBank:
-    """Independent :class:`identification.ServoModel` servos, commands held between updates.
+    """Independent :class:`identification.servo.ServoModel` servos, commands held between updates.
 
     Parameters
     ----------
     addresses : sequence of int
         Servo addresses.
-    model : identification.ServoModel
+    model : identification.servo.ServoModel
         Dynamics of each servo.
     initial_angle_deg : float
         Start angle and target (deg), at rest.

@@ -20,7 +20,7 @@ Behaviour (R where the thesis is silent):
   ``stream_period_s``.
 - Frames the board cannot decode, and position/time frames sent to it, are counted and skipped.
 
-The servos follow :class:`identification.ServoModel` (rate-limited second order) by default;
+The servos follow :class:`identification.servo.ServoModel` (rate-limited second order) by default;
 any object with the :class:`ServoPlant` methods can replace them (e.g. a multibody simulation
 driven by a caller that may import it).
 """
@@ -45,7 +45,7 @@ from hardware.protocol import (
     MessageType,
 )
 from hardware.transport import ByteChannel, FrameLink, PtyChannel
-from identification import Calibration
+from identification.calibration import Calibration
 
 __all__ = ["REPORTS", "BoardConfig", "ServoBank", "ServoPlant", "SimulatedBoard"]
 
@@ -59,7 +59,7 @@ class SimulatedBoard:
         Board side of the serial link (closed by :meth:`stop`).
     config : BoardConfig
         Settings.
-    calibration : identification.Calibration, optional
+    calibration : identification.calibration.Calibration, optional
         Potentiometer model: readings are ``calibration.simulate_readings(angle)`` and, with
         ``report="deg"``, converted back with ``calibration.reading_to_angle``. A per-servo
         calibration is looked up by ``str(address)``.

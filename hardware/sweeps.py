@@ -4,8 +4,8 @@ The board must report raw readings (a real board in its calibration mode, or
 ``BoardConfig(report="counts")`` for the simulated one). Each sweep commands every angle of the
 plan in increasing then decreasing order (thesis 5.1.1: up and down sweeps), waits
 ``settle_s`` for the servo to get there and requests the positions. The result is an
-:class:`identification.SweepData` (one row per servo and commanded angle), ready for
-:func:`identification.write_sweeps_csv` and :func:`identification.fit_calibration`.
+:class:`identification.io.SweepData` (one row per servo and commanded angle), ready for
+:func:`identification.io.write_sweeps_csv` and :func:`identification.calibration.fit_calibration`.
 
 Command line::
 
@@ -29,7 +29,8 @@ from hardware._board_config import parse_addresses
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import elapsed_us
-from identification import IdentificationError, SweepData, write_sweeps_csv
+from identification import IdentificationError
+from identification.io import SweepData, write_sweeps_csv
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,7 @@ def record_sweeps(client: BoardClient, addresses: Sequence[int], plan: SweepPlan
 
     Returns
     -------
-    identification.SweepData
+    identification.io.SweepData
         Rows grouped by servo (``str(address)``), in time order; ``time_s`` from the board
         clock (read time of each potentiometer, unwrapped, 0 at the first reading).
 

@@ -1,80 +1,28 @@
 """Identification of servos and sensors: potentiometer calibration, noise, Kalman filters.
 
-Plots live in :mod:`identification.plots` (matplotlib, imported on demand); command lines in
+Public subpackages, each with its ``__all__``:
+
+- :mod:`identification.calibration`: the :class:`~identification.calibration.Calibration`
+  (reading <-> angle, JSON) and its fit from sweeps;
+- :mod:`identification.noise`: position-dependent potentiometer noise and its test;
+- :mod:`identification.kalman`: process models, Kalman filter and RTS smoother, consistency
+  tests, noise tuning, filtering of a recorded trace;
+- :mod:`identification.servo`: the rate-limited second-order servo model and its fit;
+- :mod:`identification.io`: sweeps and trace CSV files, synthetic data sets.
+
+Exceptions are :mod:`identification.errors` (exported here). Plots live in
+:mod:`identification.plots` (matplotlib, imported on demand); command lines in
 :mod:`identification.calibrate`, :mod:`identification.filter` and :mod:`identification.synth`.
-See ``docs/identification.md``.
+The names this package exported flat until 0.2 still work, with a ``DeprecationWarning``
+naming their new home. See ``docs/identification.md``.
 """
 
-from identification._calibration import Calibration
-from identification._consistency import (
-    ConsistencyTest,
-    chi2_band,
-    chi2_quantile,
-    nees,
-    nees_test,
-    nis_test,
-)
-from identification._cpg_dynamics import (
-    CpgDynamicsReport,
-    analyse_cpg_amplitude,
-    cpg_amplitude_step,
-    cpg_amplitude_system,
-    cpg_settling_time,
-)
-from identification._fit_calibration import (
-    CalibrationConfig,
-    CalibrationResiduals,
-    calibration_residuals,
-    fit_calibration,
-)
-from identification._kalman import (
-    FilterResult,
-    SmootherResult,
-    make_filter,
-    rts_smooth,
-    run_filter,
-)
-from identification._noise import (
-    HeteroscedasticityTest,
-    PotentiometerNoise,
-    breusch_pagan_test,
-    fit_noise_model,
-    residual_sd_by_position,
-)
-from identification._polymap import MonotonicityReport, PolynomialMap
-from identification._process_models import (
-    ProcessModel,
-    constant_acceleration_model,
-    constant_velocity_model,
-    sinusoidal_model,
-    sinusoidal_offset_model,
-    van_loan,
-)
-from identification._regression import (
-    DegreeSelection,
-    ScaledLeastSquares,
-    Split,
-    fit_polynomial,
-    scaled_cost,
-    select_degree,
-    train_test_split,
-)
-from identification._servo import ServoFit, ServoModel, ServoResponse, fit_servo_model
-from identification._sweeps import SweepData, read_sweeps_csv, write_sweeps_csv
-from identification._synth import (
-    SineMotion,
-    SynthSweepConfig,
-    synthesize_sweeps,
-    synthesize_trace,
-)
-from identification._trace import TraceData, read_trace_csv, write_table_csv, write_trace_csv
-from identification._trace_filter import TraceFilterConfig, TraceFilterResult, filter_trace
-from identification._tuning import (
-    TuningResult,
-    dominant_frequency,
-    innovation_log_likelihood,
-    tune_noise,
-)
+from __future__ import annotations
+
+import importlib
+import warnings
+
+from identification import calibration, io, kalman, noise, servo
 from identification.errors import (
     CalibrationFileError,
     CalibrationRangeError,
@@ -84,72 +32,46 @@ from identification.errors import (
 )
 
 __all__ = [
-    "Calibration",
-    "CalibrationConfig",
     "CalibrationFileError",
     "CalibrationRangeError",
-    "CalibrationResiduals",
-    "ConsistencyTest",
-    "CpgDynamicsReport",
-    "DegreeSelection",
-    "FilterResult",
     "FitError",
-    "HeteroscedasticityTest",
     "IdentificationError",
     "ModelError",
-    "MonotonicityReport",
-    "PolynomialMap",
-    "PotentiometerNoise",
-    "ProcessModel",
-    "ScaledLeastSquares",
-    "ServoFit",
-    "ServoModel",
-    "ServoResponse",
-    "SineMotion",
-    "SmootherResult",
-    "Split",
-    "SweepData",
-    "SynthSweepConfig",
-    "TraceData",
-    "TraceFilterConfig",
-    "TraceFilterResult",
-    "TuningResult",
-    "analyse_cpg_amplitude",
-    "breusch_pagan_test",
-    "calibration_residuals",
-    "chi2_band",
-    "chi2_quantile",
-    "constant_acceleration_model",
-    "constant_velocity_model",
-    "cpg_amplitude_step",
-    "cpg_amplitude_system",
-    "cpg_settling_time",
-    "dominant_frequency",
-    "filter_trace",
-    "fit_calibration",
-    "fit_noise_model",
-    "fit_polynomial",
-    "fit_servo_model",
-    "innovation_log_likelihood",
-    "make_filter",
-    "nees",
-    "nees_test",
-    "nis_test",
-    "read_sweeps_csv",
-    "read_trace_csv",
-    "residual_sd_by_position",
-    "rts_smooth",
-    "run_filter",
-    "scaled_cost",
-    "select_degree",
-    "sinusoidal_model",
-    "sinusoidal_offset_model",
-    "synthesize_sweeps",
-    "synthesize_trace",
-    "train_test_split",
-    "tune_noise",
-    "van_loan",
-    "write_sweeps_csv",
-    "write_table_csv",
-    "write_trace_csv",
+    "calibration",
+    "io",
+    "kalman",
+    "noise",
+    "servo",
 ]
+
+_MOVED_TO = {
+    "identification.calibration": calibration.__all__,
+    "identification.noise": noise.__all__,
+    "identification.kalman": kalman.__all__,
+    "identification.servo": servo.__all__,
+    "identification.io": io.__all__,
+    # The CPG's amplitude dynamics are oscillator analysis; identification does not depend on
+    # oscillators, so this deprecated alias is resolved only when it is used.
+    "oscillators.analysis": [
+        "CpgDynamicsReport",
+        "analyse_cpg_amplitude",
+        "cpg_amplitude_step",
+        "cpg_amplitude_system",
+        "cpg_settling_time",
+    ],
+}
+_DEPRECATED = {name: module for module, names in _MOVED_TO.items() for name in names}
+
+
+def __getattr__(name: str) -> object:
+    """Deprecated flat names (``identification.Calibration`` and so on), for one release."""
+    module = _DEPRECATED.get(name)
+    if module is None:
+        raise AttributeError(f"module 'identification' has no attribute {name!r}")
+    warnings.warn(
+        f"identification.{name} is deprecated and will be removed in the next release; "
+        f"import it from {module}",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    return getattr(importlib.import_module(module), name)

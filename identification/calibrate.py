@@ -17,10 +17,11 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from identification._calibration import Calibration
-from identification._fit_calibration import CalibrationConfig, fit_calibration
-from identification._sweeps import read_sweeps_csv
+from identification.calibration.fit import CalibrationConfig, fit_calibration
+from identification.calibration.model import Calibration
 from identification.errors import IdentificationError
+from identification.io.sweeps import read_sweeps_csv
+from loco_io import clean_stale_temporaries
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -83,6 +84,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError:
         print(f"error: --degree must be an integer or 'auto', got {args.degree!r}", file=sys.stderr)
         return 2
+    clean_stale_temporaries(args.output.parent)
     try:
         data = read_sweeps_csv(args.sweeps)
         config = CalibrationConfig(

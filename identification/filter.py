@@ -22,10 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-from identification._calibration import Calibration
-from identification._trace import read_trace_csv, write_table_csv
-from identification._trace_filter import MODELS, TraceFilterConfig, filter_trace
+from identification.calibration.model import Calibration
 from identification.errors import IdentificationError
+from identification.io.trace import read_trace_csv, write_table_csv
+from identification.kalman.trace_filter import MODELS, TraceFilterConfig, filter_trace
+from loco_io import clean_stale_temporaries
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -51,6 +52,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     output = args.output or args.trace.with_name(args.trace.stem + "_filtered.csv")
     png = args.plot or output.with_suffix(".png")
+    clean_stale_temporaries(output.parent)
     try:
         trace = read_trace_csv(args.trace)
         calibration = Calibration.load(args.calibration)

@@ -8,13 +8,13 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
-from identification._atomic import save_figure_atomic
-from identification._calibration import Calibration
-from identification._consistency import chi2_quantile
-from identification._fit_calibration import calibration_residuals
-from identification._noise import residual_sd_by_position
-from identification._sweeps import SweepData
-from identification._trace_filter import TraceFilterResult
+from identification.calibration.fit import calibration_residuals
+from identification.calibration.model import Calibration
+from identification.io.sweeps import SweepData
+from identification.kalman.consistency import chi2_quantile
+from identification.kalman.trace_filter import TraceFilterResult
+from identification.noise.potentiometer import residual_sd_by_position
+from loco_io import save_figure
 
 
 def plot_calibration(data: SweepData, calibration: Calibration, path: str | Path) -> Path:
@@ -55,7 +55,7 @@ def plot_calibration(data: SweepData, calibration: Calibration, path: str | Path
     ax_sd.plot(grid, calibration.reading_sd(grid), "r-", label=f"{calibration.noise.kind} model")
     ax_sd.set(xlabel="servo angle (deg)", ylabel="reading SD (counts)", title="noise model")
     ax_sd.legend(fontsize=8)
-    return save_figure_atomic(fig, path)
+    return save_figure(fig, path, format="png", dpi=110)
 
 
 def plot_filter(
@@ -99,4 +99,4 @@ def plot_filter(
         xlabel="time (s)", ylabel="NIS", title="consistent" if nis.consistent else "NOT consistent"
     )
     ax_nis.legend(fontsize=8)
-    return save_figure_atomic(fig, path)
+    return save_figure(fig, path, format="png", dpi=110)

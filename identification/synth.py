@@ -4,7 +4,7 @@ Usage::
 
     python -m identification.synth -o sweeps.csv [--trace trace.csv] [--seed 0]
         [--servos 6] [--sweeps 3] [--amplitude 40] [--offset 90] [--frequency 0.5]
-        [--duration 10] [--dt 0.02]
+        [--duration 10s] [--dt 20ms]
 """
 
 from __future__ import annotations
@@ -14,10 +14,16 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from identification._sweeps import write_sweeps_csv
-from identification._synth import SineMotion, SynthSweepConfig, synthesize_sweeps, synthesize_trace
-from identification._trace import write_trace_csv
 from identification.errors import IdentificationError
+from identification.io.sweeps import write_sweeps_csv
+from identification.io.synth import (
+    SineMotion,
+    SynthSweepConfig,
+    synthesize_sweeps,
+    synthesize_trace,
+)
+from identification.io.trace import write_trace_csv
+from loco_io import clean_stale_temporaries, duration_argument
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -33,14 +39,27 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--amplitude", type=float, default=40.0, help="trace amplitude (deg)")
     parser.add_argument("--offset", type=float, default=90.0, help="trace offset (deg)")
     parser.add_argument("--frequency", type=float, default=0.5, help="trace frequency (Hz)")
-    parser.add_argument("--duration", type=float, default=10.0, help="trace length (s)")
-    parser.add_argument("--dt", type=float, default=0.02, help="trace sample period (s)")
+    parser.add_argument(
+        "--duration",
+        type=duration_argument("--duration"),
+        default=10.0,
+        help="trace length, e.g. 10s (default 10s)",
+    )
+    parser.add_argument(
+        "--dt",
+        type=duration_argument("--dt"),
+        default=0.02,
+        help="trace sample period, e.g. 20ms (default 20ms)",
+    )
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; returns the exit status (0 ok, 2 on bad input)."""
     args = build_parser().parse_args(argv)
+    clean_stale_temporaries(args.output.parent)
+    if args.trace is not None:
+        clean_stale_temporaries(args.trace.parent)
     try:
         config = SynthSweepConfig(servos=args.servos, sweeps_per_servo=args.sweeps)
         data = synthesize_sweeps(config, seed=args.seed)

@@ -4,6 +4,13 @@ Usable from scripts: every function returns a result object with fields and a ``
 Phase definitions are documented in :mod:`oscillators.analysis.phase`.
 """
 
+from .cpg_dynamics import (
+    CpgDynamicsReport,
+    analyse_cpg_amplitude,
+    cpg_amplitude_step,
+    cpg_amplitude_system,
+    cpg_settling_time,
+)
 from .limit_cycle import (
     ClosedFormComparison,
     PeriodicOrbit,
@@ -37,15 +44,20 @@ from .steady import SteadyState, estimate_period, steady_state
 __all__ = [
     "ClosedFormComparison",
     "Convergence",
+    "CpgDynamicsReport",
     "PeriodicOrbit",
     "PerturbationResponse",
     "PhaseData",
     "PhaseLocking",
     "SteadyState",
+    "analyse_cpg_amplitude",
     "circular_mean",
     "circular_sd",
     "closed_form_theta",
     "compare_closed_form",
+    "cpg_amplitude_step",
+    "cpg_amplitude_system",
+    "cpg_settling_time",
     "cycles_to_converge",
     "desired_phases",
     "estimate_period",

@@ -20,7 +20,9 @@ from hardware.protocol import (
     encode_frame,
 )
 from hardware.transport import SocketServerChannel
-from identification import CalibrationConfig, ServoModel, fit_calibration, synthesize_sweeps
+from identification.calibration import CalibrationConfig, fit_calibration
+from identification.io import synthesize_sweeps
+from identification.servo import ServoModel
 
 SLOW = 3.0  # reply timeout (s): generous, the suite shares two cores with other work
 

@@ -10,15 +10,10 @@ from hardware.board import BoardConfig, SimulatedBoard
 from hardware.client import BoardClient
 from hardware.errors import ConfigError
 from hardware.sweeps import SweepPlan, record_sweeps
-from identification import (
-    Calibration,
-    CalibrationConfig,
-    ServoModel,
-    fit_calibration,
-    read_sweeps_csv,
-    synthesize_sweeps,
-)
 from identification import calibrate as calibrate_cli
+from identification.calibration import Calibration, CalibrationConfig, fit_calibration
+from identification.io import read_sweeps_csv, synthesize_sweeps
+from identification.servo import ServoModel
 
 SLOW = 3.0  # reply timeout (s), generous for a loaded machine
 FAST = ServoModel(wn=300.0, zeta=1.0, rate_limit=5000.0)  # settles in ~20 ms

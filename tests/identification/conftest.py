@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from identification import CalibrationConfig, SynthSweepConfig, fit_calibration, synthesize_sweeps
+from identification.calibration import CalibrationConfig, fit_calibration
+from identification.io import SynthSweepConfig, synthesize_sweeps
 
 
 @pytest.fixture(scope="session")

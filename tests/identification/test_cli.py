@@ -21,7 +21,7 @@ def workdir(tmp_path_factory):
                 "--trace",
                 str(path / "trace.csv"),
                 "--duration",
-                "6",
+                "6s",
                 "--sweeps",
                 "2",
             ]
@@ -123,7 +123,7 @@ def test_module_entry_points(tmp_path):
         )
 
     args = ["-o", str(tmp_path / "s.csv"), "--trace", str(tmp_path / "t.csv")]
-    assert synth.main([*args, "--sweeps", "1", "--duration", "3"]) == 0  # in-process (fixture)
+    assert synth.main([*args, "--sweeps", "1", "--duration", "3s"]) == 0  # in-process (fixture)
     done = run(
         "identification.calibrate",
         str(tmp_path / "s.csv"),

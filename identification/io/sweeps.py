@@ -23,13 +23,12 @@ import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO
 
 import numpy as np
 from numpy.typing import NDArray
 
-from identification._atomic import write_atomic
 from identification.errors import CalibrationFileError, FitError
+from loco_io import open_atomic
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("servo", "direction", "angle_deg", "reading", "time_s")
 DIRECTIONS: tuple[str, ...] = ("up", "down")
@@ -247,8 +246,7 @@ def write_sweeps_csv(data: SweepData, path: str | Path) -> Path:
     Path
         The destination path.
     """
-
-    def write(stream: IO[str]) -> None:
+    with open_atomic(path) as stream:
         writer = csv.writer(stream, lineterminator="\n")
         writer.writerow(REQUIRED_COLUMNS)
         for s, d, a, r, t in zip(
@@ -256,4 +254,4 @@ def write_sweeps_csv(data: SweepData, path: str | Path) -> Path:
         ):
             writer.writerow([s, d, f"{a:.6g}", f"{r:.6g}", f"{t:.6f}"])
 
-    return write_atomic(path, write)
+    return Path(path)

@@ -7,17 +7,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from identification._calibration import POOLED, Calibration
-from identification._noise import breusch_pagan_test, fit_noise_model
-from identification._polymap import PolynomialMap
-from identification._regression import (
+from identification.calibration.model import POOLED, Calibration
+from identification.calibration.polymap import PolynomialMap
+from identification.calibration.regression import (
     fit_polynomial,
     scaled_cost,
     select_degree,
     train_test_split,
 )
-from identification._sweeps import SweepData
 from identification.errors import FitError
+from identification.io.sweeps import SweepData
+from identification.noise.potentiometer import breusch_pagan_test, fit_noise_model
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from identification._process_models import ProcessModel
 from identification.errors import ModelError
+from identification.kalman.process_models import ProcessModel
 
 if TYPE_CHECKING:
     from filterpy.kalman import KalmanFilter

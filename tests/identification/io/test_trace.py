@@ -3,17 +3,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from identification import (
-    CalibrationFileError,
-    IdentificationError,
+from identification import CalibrationFileError, IdentificationError
+from identification.io import (
     SineMotion,
     TraceData,
-    TraceFilterConfig,
-    filter_trace,
     read_trace_csv,
     synthesize_trace,
     write_trace_csv,
 )
+from identification.kalman import TraceFilterConfig, filter_trace
 
 
 def test_trace_round_trip(tmp_path):

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from identification import (
-    ModelError,
+from identification import ModelError
+from identification.kalman import (
     chi2_band,
     chi2_quantile,
     constant_acceleration_model,

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from identification._sweeps import SweepData
-from identification._trace import TraceData
 from identification.errors import ModelError
+from identification.io.sweeps import SweepData
+from identification.io.trace import TraceData
 
 
 @dataclass(frozen=True)

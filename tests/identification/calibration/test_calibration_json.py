@@ -3,14 +3,8 @@ import json
 import numpy as np
 import pytest
 
-from identification import (
-    Calibration,
-    CalibrationConfig,
-    CalibrationFileError,
-    CalibrationRangeError,
-    IdentificationError,
-    fit_calibration,
-)
+from identification import CalibrationFileError, CalibrationRangeError, IdentificationError
+from identification.calibration import Calibration, CalibrationConfig, fit_calibration
 
 
 def test_json_round_trip(tmp_path, sweeps):

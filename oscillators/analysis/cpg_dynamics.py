@@ -16,7 +16,15 @@ from scipy import optimize
 if TYPE_CHECKING:  # python-control is imported on use: it costs ~0.5 s at import
     import control
 
-from identification.errors import ModelError
+from ..errors import ParameterError
+
+__all__ = [
+    "CpgDynamicsReport",
+    "analyse_cpg_amplitude",
+    "cpg_amplitude_step",
+    "cpg_amplitude_system",
+    "cpg_settling_time",
+]
 
 
 def cpg_amplitude_system(a: float = 20.0) -> control.TransferFunction:
@@ -33,7 +41,7 @@ def cpg_amplitude_system(a: float = 20.0) -> control.TransferFunction:
         ``(a^2/4) / (s^2 + a s + a^2/4)``.
     """
     if not a > 0:
-        raise ModelError(f"the CPG gain a must be > 0 1/s, got {a}")
+        raise ParameterError(f"the CPG gain a must be > 0 1/s, got {a}")
     import control
 
     return control.tf([a**2 / 4.0], [1.0, a, a**2 / 4.0])
@@ -51,7 +59,7 @@ def cpg_settling_time(a: float, tolerance: float = 0.02) -> float:
     Solves ``(1 + x) exp(-x) = tolerance`` for ``x = a t / 2``.
     """
     if not 0 < tolerance < 1:
-        raise ModelError(f"tolerance must be in (0, 1), got {tolerance}")
+        raise ParameterError(f"tolerance must be in (0, 1), got {tolerance}")
     x = optimize.brentq(lambda x: (1 + x) * np.exp(-x) - tolerance, 1e-9, 100.0)
     return 2.0 * x / a
 

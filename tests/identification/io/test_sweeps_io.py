@@ -5,13 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from identification import (
-    CalibrationFileError,
-    IdentificationError,
-    SweepData,
-    read_sweeps_csv,
-    write_sweeps_csv,
-)
+from identification import CalibrationFileError, IdentificationError
+from identification.io import SweepData, read_sweeps_csv, write_sweeps_csv
 
 HEADER = "servo,direction,angle_deg,reading,time_s\n"
 

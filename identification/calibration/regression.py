@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from identification._polymap import PolynomialMap
+from identification.calibration.polymap import PolynomialMap
 from identification.errors import FitError
 
 

@@ -4,18 +4,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.polynomial import Polynomial
 
-from identification import (
+from identification import FitError
+from identification.calibration import (
     CalibrationConfig,
-    FitError,
     PolynomialMap,
-    SynthSweepConfig,
     fit_calibration,
     fit_polynomial,
     scaled_cost,
     select_degree,
-    synthesize_sweeps,
     train_test_split,
 )
+from identification.io import SynthSweepConfig, synthesize_sweeps
 
 TRUE_WEIGHTS = (-120.0, 2.2, -4.0e-3, 1.0e-5, 0.0)  # angle(P), deg / count**k
 

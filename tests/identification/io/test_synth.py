@@ -1,13 +1,8 @@
 import numpy as np
 import pytest
 
-from identification import (
-    ModelError,
-    SineMotion,
-    SynthSweepConfig,
-    synthesize_sweeps,
-    synthesize_trace,
-)
+from identification import ModelError
+from identification.io import SineMotion, SynthSweepConfig, synthesize_sweeps, synthesize_trace
 
 
 def test_thesis_statistics_at_the_ends():

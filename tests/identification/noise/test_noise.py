@@ -2,11 +2,10 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from identification import (
-    FitError,
-    ModelError,
+from identification import FitError, ModelError
+from identification.io import SynthSweepConfig
+from identification.noise import (
     PotentiometerNoise,
-    SynthSweepConfig,
     breusch_pagan_test,
     fit_noise_model,
     residual_sd_by_position,

@@ -3,8 +3,8 @@ import pytest
 from filterpy.common import Q_continuous_white_noise, van_loan_discretization
 from scipy.integrate import solve_ivp
 
-from identification import (
-    ModelError,
+from identification import ModelError
+from identification.kalman import (
     constant_acceleration_model,
     constant_velocity_model,
     sinusoidal_model,

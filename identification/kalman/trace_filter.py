@@ -7,19 +7,19 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from identification._calibration import Calibration
-from identification._consistency import ConsistencyTest, nis_test
-from identification._kalman import FilterResult, SmootherResult, rts_smooth, run_filter
-from identification._process_models import (
+from identification.calibration.model import Calibration
+from identification.errors import IdentificationError, ModelError
+from identification.io.trace import TraceData
+from identification.kalman.consistency import ConsistencyTest, nis_test
+from identification.kalman.filter import FilterResult, SmootherResult, rts_smooth, run_filter
+from identification.kalman.process_models import (
     ProcessModel,
     constant_acceleration_model,
     constant_velocity_model,
     sinusoidal_model,
     sinusoidal_offset_model,
 )
-from identification._trace import TraceData
-from identification._tuning import TuningResult, dominant_frequency, tune_noise
-from identification.errors import IdentificationError, ModelError
+from identification.kalman.tuning import TuningResult, dominant_frequency, tune_noise
 
 MODELS = ("sinusoidal", "sinusoidal_offset", "constant_velocity", "constant_acceleration")
 

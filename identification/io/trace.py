@@ -14,13 +14,12 @@ import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO
 
 import numpy as np
 from numpy.typing import NDArray
 
-from identification._atomic import write_atomic
 from identification.errors import CalibrationFileError, FitError
+from loco_io import open_atomic
 
 TRACE_COLUMNS: tuple[str, ...] = ("time_s", "reading")
 
@@ -161,13 +160,13 @@ def write_trace_csv(trace: TraceData, path: str | Path) -> Path:
         names.append("angle_deg")
         columns.append(trace.angle_deg)
 
-    def write(stream: IO[str]) -> None:
+    with open_atomic(path) as stream:
         writer = csv.writer(stream, lineterminator="\n")
         writer.writerow(names)
         for values in zip(*columns, strict=True):
             writer.writerow([v if isinstance(v, str) else f"{v:.9g}" for v in values])
 
-    return write_atomic(path, write)
+    return Path(path)
 
 
 def write_table_csv(path: str | Path, columns: dict[str, NDArray]) -> Path:
@@ -185,11 +184,10 @@ def write_table_csv(path: str | Path, columns: dict[str, NDArray]) -> Path:
     Path
         The destination path.
     """
-
-    def write(stream: IO[str]) -> None:
+    with open_atomic(path) as stream:
         writer = csv.writer(stream, lineterminator="\n")
         writer.writerow(list(columns))
         for values in zip(*columns.values(), strict=True):
             writer.writerow([f"{float(v):.9g}" for v in values])
 
-    return write_atomic(path, write)
+    return Path(path)

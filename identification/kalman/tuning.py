@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from identification._kalman import default_initial_state
-from identification._process_models import ProcessModel
 from identification.errors import FitError
+from identification.kalman.filter import default_initial_state
+from identification.kalman.process_models import ProcessModel
 
 
 def _log_likelihoods(

@@ -5,16 +5,16 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from identification._atomic import write_atomic
-from identification._noise import HeteroscedasticityTest, PotentiometerNoise
-from identification._polymap import PolynomialMap
-from identification._regression import DegreeSelection
+from identification.calibration.polymap import PolynomialMap
+from identification.calibration.regression import DegreeSelection
 from identification.errors import CalibrationFileError, IdentificationError
+from identification.noise.potentiometer import HeteroscedasticityTest, PotentiometerNoise
+from loco_io import write_text
 
 POOLED = "pooled"
 FORMAT_NAME = "loco-cosim.identification.calibration"
@@ -49,7 +49,7 @@ class Calibration:
     train_rmse_deg, test_rmse_deg : float
         RMS angle error on the train and test samples (deg).
     train_cost, test_cost : float
-        Thesis-style scaled costs (dimensionless, see :mod:`identification._regression`).
+        Thesis-style scaled costs (dimensionless, see :mod:`identification.calibration.regression`).
     servo_stats : dict
         Per-map ``{"train_rmse_deg", "test_rmse_deg", "n_train", "n_test"}``.
     degree_selection : DegreeSelection, optional
@@ -208,12 +208,8 @@ class Calibration:
 
     def save(self, path: str | Path) -> Path:
         """Write the calibration JSON file atomically."""
-
-        def write(stream: IO[str]) -> None:
-            json.dump(self.to_dict(), stream, indent=2, allow_nan=False)
-            stream.write("\n")
-
-        return write_atomic(path, write)
+        text = json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n"
+        return write_text(path, text)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any], path: str | Path = "<dict>") -> Calibration:
