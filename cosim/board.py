@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from hardware._board_cli import build_parser, serve
+from hardware.board.cli import build_parser, serve
 
 USAGE = """Serve a simulated servo board whose servos are a simulated robot's hinges.
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hardware._board_config import parse_addresses
+from hardware.board.config import parse_addresses
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import elapsed_us

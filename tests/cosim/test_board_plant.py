@@ -108,7 +108,7 @@ def test_backlog_beyond_the_lag_limit_is_dropped_not_simulated_in_a_burst():
 
 def test_board_command_line_serves_a_simulated_robot():
     proc = subprocess.Popen(
-        [sys.executable, "-m", "cosim.board", "minibot", "--duration", "60"],
+        [sys.executable, "-m", "cosim.board", "minibot", "--duration", "60s"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -136,9 +136,9 @@ def test_board_command_line_serves_a_simulated_robot():
 
 
 def test_board_command_line_rejects_a_bad_robot_or_addresses(capsys):
-    assert board_main(["nosuch", "--duration", "0"]) == 2
+    assert board_main(["nosuch", "--duration", "0s"]) == 2
     assert "unknown morphology 'nosuch'" in capsys.readouterr().err
-    assert board_main(["minibot", "--addresses", "0,1,2", "--duration", "0"]) == 2
+    assert board_main(["minibot", "--addresses", "0,1,2", "--duration", "0s"]) == 2
     assert "needs 2 distinct board addresses" in capsys.readouterr().err
 
 

@@ -7,8 +7,8 @@ import time
 import numpy as np
 import pytest
 
-from hardware import _board_cli as board_cli
 from hardware.board import BoardConfig, SimulatedBoard
+from hardware.board import cli as board_cli
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, LinkError
 from hardware.protocol import (
@@ -198,7 +198,7 @@ def test_board_behind_a_socket_url():
 
 def test_board_command_line_serves_another_process():
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hardware.board", "--addresses", "3,4", "--duration", "60"],
+        [sys.executable, "-m", "hardware.board", "--addresses", "3,4", "--duration", "60s"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -223,3 +223,24 @@ def test_board_command_line_rejects_bad_arguments(capsys):
     assert "--addresses" in capsys.readouterr().err
     assert board_cli.main(["--report", "counts"]) == 2
     assert "needs a calibration" in capsys.readouterr().err
+
+
+def test_board_duration_takes_the_syntax_of_every_cli(capsys):
+    parser = board_cli.build_parser()
+    assert parser.parse_args(["--duration", "250ms"]).duration == pytest.approx(0.25)
+    assert parser.parse_args(["--duration", "2min"]).duration == pytest.approx(120.0)
+    assert parser.parse_args(["--stream-period", "5ms"]).stream_period == pytest.approx(0.005)
+    assert parser.parse_args([]).stream_period == pytest.approx(0.02)
+    for bad, why in (("60", "accepted forms"), ("-5s", "cannot be negative"), ("5 sec", "50ms")):
+        with pytest.raises(SystemExit) as info:
+            board_cli.main([f"--duration={bad}"])
+        assert info.value.code == 2
+        err = capsys.readouterr().err
+        assert "--duration" in err and repr(bad) in err and why in err
+        assert "Traceback" not in err
+
+
+def test_board_serves_for_the_given_duration(capsys):
+    assert board_cli.main(["--addresses", "1", "--duration", "100ms"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("board on ") and "stopped after 0 frames, 0 errors" in out

@@ -1,4 +1,9 @@
-"""Command line of the simulated board (``python -m hardware.board``)."""
+"""Command line of the simulated board (``python -m hardware.board``), reusable by other CLIs.
+
+:func:`build_parser` and :func:`serve` are public so that a command serving the same board with
+other servos (``python -m cosim.board``, backed by the multibody robot) adds its own options
+and plant without copying this one. Durations take the syntax of every CLI (``5s``, ``250ms``).
+"""
 
 from __future__ import annotations
 
@@ -8,11 +13,15 @@ import sys
 import threading
 from collections.abc import Sequence
 
-from hardware._board_config import REPORTS, BoardConfig, parse_addresses
+from hardware.board.config import REPORTS, BoardConfig, parse_addresses
+from hardware.board.simulated import SimulatedBoard
 from hardware.errors import HardwareError
 from hardware.transport import PtyChannel, SocketServerChannel
 from identification import IdentificationError
 from identification.calibration import Calibration
+from loco_io import duration_argument
+
+__all__ = ["USAGE", "build_parser", "main", "serve"]
 
 USAGE = """Run a simulated servo board until interrupted (Ctrl-C / SIGTERM) or --duration ends.
 
@@ -40,9 +49,19 @@ def build_parser(
     parser.add_argument("--calibration", default=None, help="calibration JSON of the pots")
     parser.add_argument("--report", choices=REPORTS, default="deg")
     parser.add_argument("--noise-sd", type=float, default=0.0, help="deg, without calibration")
-    parser.add_argument("--stream-period", type=float, default=0.02, help="s")
+    parser.add_argument(
+        "--stream-period",
+        type=duration_argument("--stream-period"),
+        default=0.02,
+        help="period of streamed position frames, e.g. 20ms (default 20ms)",
+    )
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--duration", type=float, default=None, help="stop after this many s")
+    parser.add_argument(
+        "--duration",
+        type=duration_argument("--duration"),
+        default=None,
+        help="stop after this long, e.g. 5s or 250ms (default: until interrupted)",
+    )
     return parser
 
 
@@ -58,8 +77,6 @@ def serve(args: argparse.Namespace, make_plant=None) -> int:
     own servo models (e.g. a multibody robot; its ``HardwareError`` is reported like a bad
     argument). Returns the exit status (2 on bad arguments).
     """
-    from hardware.board import SimulatedBoard
-
     try:
         addresses = parse_addresses(args.addresses)
         config = BoardConfig(

@@ -10,6 +10,8 @@ from hardware.errors import ConfigError
 from hardware.protocol import UINT32_MOD
 from identification.servo import ServoModel
 
+__all__ = ["REPORTS", "BoardConfig", "ServoBank", "ServoPlant", "parse_addresses"]
+
 REPORTS = ("deg", "counts")
 
 

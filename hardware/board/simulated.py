@@ -1,4 +1,4 @@
-"""A simulated servo board that speaks the frame protocol over a real serial channel.
+"""The simulated servo board: speaks the frame protocol over a real serial channel.
 
 It stands in for the thesis's board (5.2.2): it drives one servo per address, reads every
 servo's potentiometer, converts the readings with the calibration and answers or streams
@@ -34,7 +34,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from hardware._board_config import REPORTS, BoardConfig, ServoBank, ServoPlant
+from hardware.board.config import BoardConfig, ServoBank, ServoPlant
 from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import (
     BOARD_FIRST_ID,
@@ -47,7 +47,7 @@ from hardware.protocol import (
 from hardware.transport import ByteChannel, FrameLink, PtyChannel
 from identification.calibration import Calibration
 
-__all__ = ["REPORTS", "BoardConfig", "ServoBank", "ServoPlant", "SimulatedBoard"]
+__all__ = ["SimulatedBoard"]
 
 
 class SimulatedBoard:
@@ -267,10 +267,3 @@ class SimulatedBoard:
             )
         return out
 
-
-if __name__ == "__main__":
-    import sys
-
-    from hardware._board_cli import main
-
-    sys.exit(main())
