@@ -5,13 +5,15 @@ Modules (imported on demand, e.g. ``import hardware.board``):
 - :mod:`hardware.protocol`: ASCII frames of thesis 5.2.2 with an added CRC-16, codec,
   streaming decoder;
 - :mod:`hardware.transport`: pyserial ports/URLs, pseudo-terminals, frame link, channel checker;
-- :mod:`hardware.board`: simulated board on a thread behind a real serial channel;
+- :mod:`hardware.board`: simulated board on a thread behind a real serial channel; its command
+  line ``python -m hardware.board`` is :mod:`hardware.board.cli`;
 - :mod:`hardware.client`: the PC side of the link;
 - :mod:`hardware.sweeps`: servo calibration routine and its command line;
 - :mod:`hardware.vision`: overhead-camera marker tracking;
 - :mod:`hardware.errors`: the exception hierarchy (exported here).
 
-See ``docs/hardware.md``. Depends on :mod:`identification` only (servo model, calibration).
+See ``docs/hardware.md``. Depends on :mod:`identification` (servo model, calibration) and
+:mod:`loco_io` (files, durations) only.
 """
 
 from hardware.errors import (
