@@ -10,7 +10,7 @@ plan in increasing then decreasing order (thesis 5.1.1: up and down sweeps), wai
 Command line::
 
     python -m hardware.sweeps PORT --addresses 0,1,2 -o sweeps.csv [--step 5] [--sweeps 2]
-        [--settle 0.3] [--timeout 1.0]
+        [--settle 300ms] [--timeout 1s]
 
 then ``python -m identification.calibrate sweeps.csv -o calibration.json``.
 """
@@ -22,6 +22,7 @@ import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -31,6 +32,7 @@ from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import elapsed_us
 from identification import IdentificationError
 from identification.io import SweepData, write_sweeps_csv
+from loco_io import clean_stale_temporaries, duration_argument
 
 
 @dataclass(frozen=True)
@@ -138,8 +140,18 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--min-angle", type=float, default=0.0, help="first angle (deg)")
     parser.add_argument("--max-angle", type=float, default=180.0, help="last angle (deg)")
     parser.add_argument("--sweeps", type=int, default=2, help="up+down pairs")
-    parser.add_argument("--settle", type=float, default=0.3, help="wait per angle (s)")
-    parser.add_argument("--timeout", type=float, default=1.0, help="reply timeout (s)")
+    parser.add_argument(
+        "--settle",
+        type=duration_argument("--settle"),
+        default=0.3,
+        help="wait per angle, e.g. 300ms (default 300ms)",
+    )
+    parser.add_argument(
+        "--timeout",
+        type=duration_argument("--timeout"),
+        default=1.0,
+        help="reply timeout, e.g. 1s (default 1s)",
+    )
     return parser
 
 
@@ -153,6 +165,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         with BoardClient(args.port, timeout_s=args.timeout) as client:
             data = record_sweeps(client, addresses, plan)
+        clean_stale_temporaries(Path(args.output).parent)
         path = write_sweeps_csv(data, args.output)
     except (HardwareError, IdentificationError) as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -29,7 +29,7 @@ def test_cli_records_sweeps_that_recover_the_board_calibration(tmp_path, truth, 
     csv_path = tmp_path / "sweeps.csv"
     with SimulatedBoard.on_pty(config, calibration=truth) as board:
         args = [board.device, "--addresses", "4,6", "-o", str(csv_path), "--step", "10"]
-        assert sweeps.main([*args, "--sweeps", "2", "--settle", "0.03", "--timeout", "3"]) == 0
+        assert sweeps.main([*args, "--sweeps", "2", "--settle", "30ms", "--timeout", "3s"]) == 0
     assert "wrote" in capsys.readouterr().out
     data = read_sweeps_csv(csv_path)  # the CSV reader's segment checks pass
     assert data.servos == ["4", "6"] and len(data) == 2 * 2 * 2 * 19
@@ -73,5 +73,11 @@ def test_cli_errors(capsys):
     assert "--addresses" in capsys.readouterr().err
     assert sweeps.main(["/dev/no-such-board", "--addresses", "1"]) == 2
     assert "/dev/no-such-board" in capsys.readouterr().err
-    assert sweeps.main(["loop://", "--addresses", "1", "--settle", "0", "--timeout", "0.1"]) == 2
+    assert sweeps.main(["loop://", "--addresses", "1", "--settle", "0s", "--timeout", "100ms"]) == 2
     assert "no position reply" in capsys.readouterr().err
+    for option, bad in (("--settle", "0.3"), ("--timeout", "-1s")):
+        with pytest.raises(SystemExit) as info:
+            sweeps.main(["loop://", "--addresses", "1", f"{option}={bad}"])
+        assert info.value.code == 2
+        err = capsys.readouterr().err
+        assert option in err and repr(bad) in err
