@@ -12,6 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from hardware.board.cli import build_parser, serve
+from loco_io import number_argument
 
 USAGE = """Serve a simulated servo board whose servos are a simulated robot's hinges.
 
@@ -25,7 +26,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (2 on bad arguments)."""
     parser = build_parser("python -m cosim.board", USAGE, default_addresses=None)
     parser.add_argument("robot", help="built-in morphology (ybot, minibot, ...) or a file")
-    parser.add_argument("--cof", type=float, default=0.8, help="coefficient of friction")
+    parser.add_argument(
+        "--cof", type=number_argument(0.0), default=0.8, help="coefficient of friction (>= 0)"
+    )
     args = parser.parse_args(argv)
 
     from cosim.adapters.board_plant import RobotServoPlant

@@ -32,7 +32,15 @@ from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import elapsed_us
 from identification import IdentificationError
 from identification.io import SweepData, write_sweeps_csv
-from loco_io import clean_stale_temporaries, duration_argument
+from loco_io import (
+    LocoIOError,
+    accept_negative_values,
+    check_output_file,
+    clean_stale_temporaries,
+    duration_argument,
+    integer_argument,
+    number_argument,
+)
 
 
 @dataclass(frozen=True)
@@ -130,25 +138,34 @@ def _unwrapped_seconds(times_us: Sequence[int], origin_us: int) -> np.ndarray:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the sweep recorder."""
-    parser = argparse.ArgumentParser(
-        prog="python -m hardware.sweeps", description=__doc__.splitlines()[0]
+    parser = accept_negative_values(
+        argparse.ArgumentParser(
+            prog="python -m hardware.sweeps", description=__doc__.splitlines()[0]
+        )
     )
     parser.add_argument("port", help="serial device or pyserial URL of the board")
     parser.add_argument("--addresses", required=True, help="comma-separated servo addresses")
     parser.add_argument("-o", "--output", default="sweeps.csv", help="sweeps CSV to write")
-    parser.add_argument("--step", type=float, default=5.0, help="angle step (deg)")
-    parser.add_argument("--min-angle", type=float, default=0.0, help="first angle (deg)")
-    parser.add_argument("--max-angle", type=float, default=180.0, help="last angle (deg)")
-    parser.add_argument("--sweeps", type=int, default=2, help="up+down pairs")
+    parser.add_argument(
+        "--step", type=number_argument(0.0, exclusive_minimum=True), default=5.0,
+        help="angle step (deg)",
+    )
+    parser.add_argument(
+        "--min-angle", type=number_argument(), default=0.0, help="first angle (deg)"
+    )
+    parser.add_argument(
+        "--max-angle", type=number_argument(), default=180.0, help="last angle (deg)"
+    )
+    parser.add_argument("--sweeps", type=integer_argument(1), default=2, help="up+down pairs")
     parser.add_argument(
         "--settle",
-        type=duration_argument("--settle"),
+        type=duration_argument(),
         default=0.3,
         help="wait per angle, e.g. 300ms (default 300ms)",
     )
     parser.add_argument(
         "--timeout",
-        type=duration_argument("--timeout"),
+        type=duration_argument(),
         default=1.0,
         help="reply timeout, e.g. 1s (default 1s)",
     )
@@ -159,15 +176,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (2 on bad input or a failed link)."""
     args = build_parser().parse_args(argv)
     try:
+        check_output_file(args.output, "-o/--output")
+        clean_stale_temporaries(Path(args.output).parent)
         addresses = list(parse_addresses(args.addresses))
         plan = SweepPlan.uniform(
             args.step, args.min_angle, args.max_angle, sweeps=args.sweeps, settle_s=args.settle
         )
         with BoardClient(args.port, timeout_s=args.timeout) as client:
             data = record_sweeps(client, addresses, plan)
-        clean_stale_temporaries(Path(args.output).parent)
         path = write_sweeps_csv(data, args.output)
-    except (HardwareError, IdentificationError) as exc:
+    except (HardwareError, IdentificationError, LocoIOError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print(f"wrote {path} ({len(data)} readings of servos {data.servos})")

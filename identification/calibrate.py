@@ -21,23 +21,53 @@ from identification.calibration.fit import CalibrationConfig, fit_calibration
 from identification.calibration.model import Calibration
 from identification.errors import IdentificationError
 from identification.io.sweeps import read_sweeps_csv
-from loco_io import clean_stale_temporaries
+from loco_io import (
+    LocoIOError,
+    accept_negative_values,
+    check_output_file,
+    clean_stale_temporaries,
+    integer_argument,
+    number_argument,
+)
+
+
+def _degree(text: str) -> int | None:
+    """``--degree``: an integer >= 1, or ``auto`` (None: chosen by cross-validation)."""
+    if text.strip().lower() == "auto":
+        return None
+    try:
+        return integer_argument(1)(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(
+            f"expected an integer >= 1 or 'auto', got {text!r}"
+        ) from None
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the calibrate command."""
-    parser = argparse.ArgumentParser(
-        prog="python -m identification.calibrate", description=__doc__.splitlines()[0]
+    parser = accept_negative_values(
+        argparse.ArgumentParser(
+            prog="python -m identification.calibrate", description=__doc__.splitlines()[0]
+        )
     )
     parser.add_argument("sweeps", type=Path, help="sweeps CSV (servo,direction,angle_deg,...)")
     parser.add_argument("-o", "--output", type=Path, default=Path("calibration.json"))
-    parser.add_argument("--degree", default="4", help="polynomial degree or 'auto' (CV)")
+    parser.add_argument(
+        "--degree", type=_degree, default=4, help="polynomial degree (>= 1) or 'auto' (CV)"
+    )
     parser.add_argument("--per-servo", action="store_true", help="one map per servo")
     parser.add_argument("--hysteresis", action="store_true", help="fit a direction term")
     parser.add_argument("--method", choices=("direct", "forward"), default="direct")
-    parser.add_argument("--test-fraction", type=float, default=0.2)
-    parser.add_argument("--seed", type=int, default=0, help="train/test split seed")
-    parser.add_argument("--noise-degree", type=int, default=1)
+    parser.add_argument(
+        "--test-fraction",
+        type=number_argument(0.0, 1.0, exclusive_minimum=True, exclusive_maximum=True),
+        default=0.2,
+        help="held-out share, in (0, 1)",
+    )
+    parser.add_argument(
+        "--seed", type=integer_argument(0), default=0, help="train/test split seed"
+    )
+    parser.add_argument("--noise-degree", type=integer_argument(0), default=1)
     parser.add_argument("--plot", type=Path, default=None, help="PNG path")
     parser.add_argument("--no-plot", action="store_true")
     return parser
@@ -80,15 +110,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; returns the exit status (0 ok, 2 on bad input)."""
     args = build_parser().parse_args(argv)
     try:
-        degree = None if args.degree == "auto" else int(args.degree)
-    except ValueError:
-        print(f"error: --degree must be an integer or 'auto', got {args.degree!r}", file=sys.stderr)
-        return 2
-    clean_stale_temporaries(args.output.parent)
-    try:
-        data = read_sweeps_csv(args.sweeps)
+        check_output_file(args.output, "-o/--output")
+        png = None if args.no_plot else args.plot or args.output.with_suffix(".png")
+        if png is not None:
+            check_output_file(png, "--plot")
         config = CalibrationConfig(
-            degree=degree,
+            degree=args.degree,
             test_fraction=args.test_fraction,
             split_seed=args.seed,
             per_servo=args.per_servo,
@@ -96,17 +123,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             noise_degree=args.noise_degree,
             method=args.method,
         )
+        data = read_sweeps_csv(args.sweeps)
+        clean_stale_temporaries(args.output.parent)
         calibration = fit_calibration(data, config, source=str(args.sweeps))
         calibration.save(args.output)
         print(report(calibration))
         print(f"wrote {args.output}")
-        if not args.no_plot:
+        if png is not None:
             from identification.plots import plot_calibration
 
-            png = args.plot or args.output.with_suffix(".png")
             plot_calibration(data, calibration, png)
             print(f"wrote {png}")
-    except IdentificationError as exc:
+    except (IdentificationError, LocoIOError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -26,22 +26,42 @@ from identification.calibration.model import Calibration
 from identification.errors import IdentificationError
 from identification.io.trace import read_trace_csv, write_table_csv
 from identification.kalman.trace_filter import MODELS, TraceFilterConfig, filter_trace
-from loco_io import clean_stale_temporaries
+from loco_io import (
+    LocoIOError,
+    accept_negative_values,
+    check_output_file,
+    clean_stale_temporaries,
+    number_argument,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the filter command."""
-    parser = argparse.ArgumentParser(
-        prog="python -m identification.filter", description=__doc__.splitlines()[0]
+    parser = accept_negative_values(
+        argparse.ArgumentParser(
+            prog="python -m identification.filter", description=__doc__.splitlines()[0]
+        )
     )
     parser.add_argument("trace", type=Path, help="trace CSV (time_s, reading[, servo])")
     parser.add_argument("--calibration", type=Path, required=True, help="calibration JSON")
     parser.add_argument("-o", "--output", type=Path, default=None, help="filtered CSV")
     parser.add_argument("--plot", type=Path, default=None, help="PNG path")
     parser.add_argument("--model", choices=MODELS, default="sinusoidal")
-    parser.add_argument("--frequency", type=float, default=None, help="controller Hz")
-    parser.add_argument("--offset", type=float, default=None, help="sinusoid offset (deg)")
-    parser.add_argument("--qc", type=float, default=1.0, help="process noise density")
+    parser.add_argument(
+        "--frequency",
+        type=number_argument(0.0, exclusive_minimum=True),
+        default=None,
+        help="controller frequency (Hz, > 0); default: estimated from the trace",
+    )
+    parser.add_argument(
+        "--offset",
+        type=number_argument(),
+        default=None,
+        help="sinusoid offset (deg); default: the mean angle",
+    )
+    parser.add_argument(
+        "--qc", type=number_argument(0.0), default=1.0, help="process noise density"
+    )
     parser.add_argument("--no-tune", action="store_true", help="keep --qc and R as given")
     parser.add_argument("--servo", default=None, help="servo id in the calibration")
     return parser
@@ -52,8 +72,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     output = args.output or args.trace.with_name(args.trace.stem + "_filtered.csv")
     png = args.plot or output.with_suffix(".png")
-    clean_stale_temporaries(output.parent)
     try:
+        check_output_file(output, "-o/--output")
+        check_output_file(png, "--plot")
         trace = read_trace_csv(args.trace)
         calibration = Calibration.load(args.calibration)
         config = TraceFilterConfig(
@@ -65,7 +86,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             servo=args.servo,
         )
         result = filter_trace(trace, calibration, config)
-    except IdentificationError as exc:
+    except (IdentificationError, LocoIOError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     columns = {
@@ -80,6 +101,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     }
     if trace.angle_deg is not None:
         columns["angle_deg"] = trace.angle_deg
+    clean_stale_temporaries(output.parent)
     write_table_csv(output, columns)
     from identification.plots import plot_filter
 

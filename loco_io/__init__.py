@@ -2,12 +2,16 @@
 
 - :mod:`loco_io.atomic`: write text, bytes, JSON, NPZ, a matplotlib figure or a finished
   temporary file atomically, all with mode 0644; clean temporaries an interrupted run left;
-- :mod:`loco_io.durations`: ``50ms``, ``0.05s``, ``2min`` to seconds, for CLIs and files.
+- :mod:`loco_io.durations`: ``50ms``, ``0.05s``, ``2min`` to seconds, for CLIs and files;
+- :mod:`loco_io.checks`: before a run, can its output be written and does it fit in memory;
+- :mod:`loco_io.arguments`: argparse types for bounded integers and finite numbers, and
+  negative values such as ``-5ms`` read as values.
 
 It imports no other project package, so :mod:`oscillators`, :mod:`multibody`,
 :mod:`identification`, :mod:`hardware` and :mod:`cosim` may all import it.
 """
 
+from loco_io.arguments import accept_negative_values, integer_argument, number_argument
 from loco_io.atomic import (
     FILE_MODE,
     TEMP_PREFIX,
@@ -21,20 +25,29 @@ from loco_io.atomic import (
     write_npz,
     write_text,
 )
+from loco_io.checks import available_memory_bytes, check_memory, check_output_file
 from loco_io.durations import ACCEPTED_FORMS, UNITS, duration_argument, parse_duration
-from loco_io.errors import DurationError, LocoIOError
+from loco_io.errors import DurationError, LocoIOError, OutputPathError, ResourceLimitError
 
 __all__ = [
     "ACCEPTED_FORMS",
+    "DurationError",
     "FILE_MODE",
+    "LocoIOError",
+    "OutputPathError",
+    "ResourceLimitError",
     "TEMP_PREFIX",
     "UNITS",
-    "DurationError",
-    "LocoIOError",
+    "accept_negative_values",
     "atomic_path",
+    "available_memory_bytes",
+    "check_memory",
+    "check_output_file",
     "clean_stale_temporaries",
     "duration_argument",
+    "integer_argument",
     "move_into_place",
+    "number_argument",
     "open_atomic",
     "parse_duration",
     "save_figure",

@@ -70,20 +70,18 @@ def parse_duration(text: str | float | int, what: str = "duration") -> float:
     return value
 
 
-def duration_argument(what: str) -> Callable[[str], float]:
-    """An argparse ``type=`` that parses a duration option (error: ``invalid ... value``).
+def duration_argument() -> Callable[[str], float]:
+    """An argparse ``type=`` for a duration option (argparse names the option in errors).
 
-    Parameters
-    ----------
-    what : str
-        The option's name in messages, e.g. ``"--duration"``.
+    Use :func:`loco_io.accept_negative_values` on the parser, so that ``--delay -5ms`` reaches
+    this parser (and is refused as negative) instead of looking like an option to argparse.
     """
 
     def parse(text: str) -> float:
         try:
-            return parse_duration(text, what)
+            return parse_duration(text, "value")
         except DurationError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
+            raise argparse.ArgumentTypeError(str(exc).removeprefix("value: ")) from None
 
     parse.__name__ = "duration"
     return parse

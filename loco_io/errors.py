@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["DurationError", "LocoIOError"]
+__all__ = ["DurationError", "LocoIOError", "OutputPathError", "ResourceLimitError"]
 
 
 class LocoIOError(Exception):
@@ -11,3 +11,11 @@ class LocoIOError(Exception):
 
 class DurationError(LocoIOError, ValueError):
     """A duration cannot be read, or is negative or not finite."""
+
+
+class OutputPathError(LocoIOError, ValueError):
+    """An output file cannot be written where it was asked for."""
+
+
+class ResourceLimitError(LocoIOError, ValueError):
+    """The work asked for would need more memory than the machine has."""

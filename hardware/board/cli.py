@@ -19,7 +19,7 @@ from hardware.errors import HardwareError
 from hardware.transport import PtyChannel, SocketServerChannel
 from identification import IdentificationError
 from identification.calibration import Calibration
-from loco_io import duration_argument
+from loco_io import accept_negative_values, duration_argument, integer_argument, number_argument
 
 __all__ = ["USAGE", "build_parser", "main", "serve"]
 
@@ -31,34 +31,44 @@ Prints one line, ``board on <device or URL>``, then serves. Open the device with
 """
 
 
+def _port(text: str) -> int:
+    """``--socket``: a TCP port, 0 (any free one) to 65535."""
+    port = integer_argument(0)(text)
+    if port > 65535:
+        raise argparse.ArgumentTypeError(f"expected a TCP port 0-65535, got {text!r}")
+    return port
+
+
 def build_parser(
     prog: str = "python -m hardware.board",
     description: str = USAGE,
     default_addresses: str | None = "0,1,2,3,4,5",
 ) -> argparse.ArgumentParser:
     """The argument parser of a simulated board (also used by ``python -m cosim.board``)."""
-    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser = accept_negative_values(argparse.ArgumentParser(prog=prog, description=description))
     parser.add_argument("--addresses", default=default_addresses, help="comma-separated addresses")
     parser.add_argument(
         "--socket",
-        type=int,
+        type=_port,
         default=None,
         metavar="PORT",
         help="serve on TCP PORT (0: any free port) instead of a pseudo-terminal",
     )
     parser.add_argument("--calibration", default=None, help="calibration JSON of the pots")
     parser.add_argument("--report", choices=REPORTS, default="deg")
-    parser.add_argument("--noise-sd", type=float, default=0.0, help="deg, without calibration")
+    parser.add_argument(
+        "--noise-sd", type=number_argument(0.0), default=0.0, help="deg, without calibration"
+    )
     parser.add_argument(
         "--stream-period",
-        type=duration_argument("--stream-period"),
+        type=duration_argument(),
         default=0.02,
         help="period of streamed position frames, e.g. 20ms (default 20ms)",
     )
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=integer_argument(0), default=0)
     parser.add_argument(
         "--duration",
-        type=duration_argument("--duration"),
+        type=duration_argument(),
         default=None,
         help="stop after this long, e.g. 5s or 250ms (default: until interrupted)",
     )

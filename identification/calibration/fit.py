@@ -66,6 +66,24 @@ class CalibrationConfig:
     def __post_init__(self) -> None:
         if self.method not in ("direct", "forward"):
             raise FitError(f"method must be 'direct' or 'forward', got {self.method!r}")
+        if self.degree is not None and not _is_int(self.degree, 1):
+            raise FitError(f"degree must be an integer >= 1 or None (CV), got {self.degree!r}")
+        if not self.candidate_degrees or not all(_is_int(d, 1) for d in self.candidate_degrees):
+            raise FitError(
+                f"candidate_degrees must be integers >= 1, got {self.candidate_degrees!r}"
+            )
+        if not _is_int(self.cv_folds, 2):
+            raise FitError(f"cv_folds must be an integer >= 2, got {self.cv_folds!r}")
+        if not (isinstance(self.test_fraction, float | int) and 0.0 < self.test_fraction < 1.0):
+            raise FitError(f"test_fraction must be in (0, 1), got {self.test_fraction!r}")
+        if not _is_int(self.split_seed, 0):
+            raise FitError(f"split_seed must be an integer >= 0, got {self.split_seed!r}")
+        if not _is_int(self.noise_degree, 0):
+            raise FitError(f"noise_degree must be an integer >= 0, got {self.noise_degree!r}")
+
+
+def _is_int(value: object, minimum: int) -> bool:
+    return isinstance(value, int | np.integer) and not isinstance(value, bool) and value >= minimum
 
 
 def _rmse(err: np.ndarray) -> float:

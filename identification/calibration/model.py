@@ -13,6 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from identification.calibration.polymap import PolynomialMap
 from identification.calibration.regression import DegreeSelection
 from identification.errors import CalibrationFileError, IdentificationError
+from identification.io.files import read_text_file
 from identification.noise.potentiometer import HeteroscedasticityTest, PotentiometerNoise
 from loco_io import write_text
 
@@ -265,12 +266,9 @@ class Calibration:
     def load(cls, path: str | Path) -> Calibration:
         """Read a calibration JSON file written by :meth:`save`."""
         path = Path(path)
-        if not path.is_file():
-            raise CalibrationFileError(
-                path, "file not found; run python -m identification.calibrate"
-            )
+        text = read_text_file(path, "run python -m identification.calibrate")
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
+            data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise CalibrationFileError(path, f"invalid JSON: {exc.msg}", row=exc.lineno) from exc
         return cls.from_dict(data, path)

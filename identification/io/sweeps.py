@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from identification.errors import CalibrationFileError, FitError
+from identification.io.files import open_text
 from loco_io import open_atomic
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("servo", "direction", "angle_deg", "reading", "time_s")
@@ -165,9 +166,7 @@ def read_sweeps_csv(path: str | Path) -> SweepData:
         unsorted or duplicate angles; the message names the file, row and column.
     """
     path = Path(path)
-    if not path.is_file():
-        raise CalibrationFileError(path, "file not found; check the path")
-    with path.open(newline="", encoding="utf-8-sig") as stream:
+    with open_text(path) as stream:
         reader = csv.reader(stream)
         header = next((r for r in reader if r and not _is_comment(r)), None)
         if header is None:

@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from identification.errors import ModelError
 from identification.io.sweeps import SweepData
 from identification.io.trace import TraceData
+from loco_io import check_memory
 
 
 @dataclass(frozen=True)
@@ -188,6 +189,9 @@ class SineMotion:
         return self.amplitude_deg * np.sin(self.omega * t + self.phase_rad) + self.offset_deg
 
 
+_TRACE_BYTES_PER_SAMPLE = 128  # time, angle, noise, reading, servo id and temporaries
+
+
 def synthesize_trace(
     motion: SineMotion | None = None,
     config: SynthSweepConfig | None = None,
@@ -213,11 +217,20 @@ def synthesize_trace(
     -------
     TraceData
         Readings with the true angle in ``angle_deg``, servo ``"0"``.
+
+    Raises
+    ------
+    ModelError
+        ``dt_s`` not in ``(0, duration_s)``.
+    loco_io.ResourceLimitError
+        The trace would not fit in the available memory.
     """
     motion = motion or SineMotion()
     config = config or SynthSweepConfig()
     if dt_s <= 0 or duration_s <= dt_s:
         raise ModelError(f"need 0 < dt_s < duration_s, got dt_s={dt_s}, duration_s={duration_s}")
+    n = duration_s / dt_s
+    check_memory(_TRACE_BYTES_PER_SAMPLE * n, f"a trace of {duration_s:g} s at {dt_s:g} s steps")
     rng = np.random.default_rng(seed)
     t = dt_s * np.arange(int(round(duration_s / dt_s)))
     angle = motion.angle(t)

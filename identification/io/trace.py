@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from identification.errors import CalibrationFileError, FitError
+from identification.io.files import open_text
 from loco_io import open_atomic
 
 TRACE_COLUMNS: tuple[str, ...] = ("time_s", "reading")
@@ -86,9 +87,7 @@ def read_trace_csv(path: str | Path) -> TraceData:
         On missing columns, bad cells or non-increasing times (file, row and column named).
     """
     path = Path(path)
-    if not path.is_file():
-        raise CalibrationFileError(path, "file not found; check the path")
-    with path.open(newline="", encoding="utf-8-sig") as stream:
+    with open_text(path) as stream:
         reader = csv.reader(stream)
         header = next((r for r in reader if r and not r[0].lstrip().startswith("#")), None)
         if header is None:

@@ -104,7 +104,9 @@ def test_cli_errors_are_reported(workdir, capsys):
     assert calibrate.main([str(bad), "-o", str(workdir / "x.json")]) == 2
     err = capsys.readouterr().err
     assert str(bad) in err and "row 2" in err and "'reading'" in err
-    assert calibrate.main([str(workdir / "sweeps.csv"), "--degree", "four"]) == 2
+    with pytest.raises(SystemExit) as info:  # argparse: exit status 2, one line naming it
+        calibrate.main([str(workdir / "sweeps.csv"), "--degree", "four"])
+    assert info.value.code == 2 and "--degree" in capsys.readouterr().err
     assert (
         filter_cli.main(
             [str(workdir / "trace.csv"), "--calibration", str(workdir / "missing.json")]

@@ -52,7 +52,7 @@ def test_round_trip_of_any_written_value(value, unit):
 
 def test_argparse_type_reports_the_option(capsys):
     ap = argparse.ArgumentParser(prog="p")
-    ap.add_argument("--duration", type=duration_argument("--duration"))
+    ap.add_argument("--duration", type=duration_argument())
     assert ap.parse_args(["--duration", "250ms"]).duration == pytest.approx(0.25)
     with pytest.raises(SystemExit) as info:
         ap.parse_args(["--duration", "60"])
