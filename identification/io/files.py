@@ -55,7 +55,7 @@ def read_text_file(path: str | Path, hint: str = "check the path") -> str:
         line = data[: exc.start].count(b"\n") + 1
         raise CalibrationFileError(
             path,
-            f"not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start}); save the file "
+            f"not UTF-8 (byte 0x{data[exc.start]:02x} at offset {exc.start}); save the file "
             "as UTF-8",
             row=line,
         ) from None
