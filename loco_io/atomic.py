@@ -222,8 +222,9 @@ def clean_stale_temporaries(folder: str | Path) -> list[Path]:
     """Remove temporary files that an interrupted earlier writer left in ``folder``.
 
     A temporary file (name starting with :data:`TEMP_PREFIX`) is stale when the process whose
-    id its name carries no longer runs; files of live writers (other processes writing into
-    the same folder at the same time) are kept. A missing folder is fine (nothing to clean).
+    id its name carries no longer runs on this machine; files of live writers (other
+    processes writing into the same folder at the same time) are kept. A missing folder is
+    fine (nothing to clean). Folders shared between machines are not supported.
 
     Parameters
     ----------
