@@ -72,8 +72,8 @@ class Component:
         self.output_ports = {p.name: p for p in outputs}
         if len(self.input_ports) != len(inputs) or len(self.output_ports) != len(outputs):
             raise ValueError(f"component {name!r}: duplicate port names")
-        self.u = {p.name: np.zeros(p.shape) for p in inputs}
-        self.y = {p.name: np.zeros(p.shape) for p in outputs}
+        self.u = {p.name: p.zeros() for p in inputs}
+        self.y = {p.name: p.zeros() for p in outputs}
         self.time = 0.0
         self.n_steps = 0
         self.wall_time = 0.0
@@ -92,8 +92,9 @@ class Component:
 
     def reset(self) -> None:
         """Back to the initial state; outputs become their values at time 0."""
-        for a in self.u.values():
-            a[:] = 0.0
+        for k, a in self.u.items():
+            p = self.input_ports.get(k)
+            a[:] = 0.0 if p is None or p.dtype == "float64" else p.zeros()
         self.time = 0.0
         self.n_steps = 0
         self.wall_time = 0.0
@@ -152,7 +153,9 @@ def check_component(c: Component, n_steps: int = 3, seed: int = 0) -> None:
     """
     problems: list[str] = []
     rng = np.random.default_rng(seed)
-    inputs = [{k: rng.uniform(-0.5, 0.5, v.shape) for k, v in c.u.items()} for _ in range(n_steps)]
+    inputs = [
+        {k: _random(c.input_ports.get(k), v, rng) for k, v in c.u.items()} for _ in range(n_steps)
+    ]
 
     def run(start: int = 0) -> list[dict[str, np.ndarray]]:
         outs = []
@@ -183,7 +186,7 @@ def check_component(c: Component, n_steps: int = 3, seed: int = 0) -> None:
         for n, v in outs.items():
             if v.shape != (c.output_ports[n].shape,):
                 problems.append(f"step {k}: output {n!r} changed shape to {v.shape}")
-            elif not np.all(np.isfinite(v)):
+            elif v.dtype != object and not np.all(np.isfinite(v)):
                 problems.append(f"step {k}: output {n!r} not finite: {v}")
     c.reset()
     if any(not np.array_equal(y0[n], c.y[n]) for n in y0):
@@ -206,6 +209,19 @@ def check_component(c: Component, n_steps: int = 3, seed: int = 0) -> None:
     c.reset()
     if problems:
         raise ComponentContractError(_message(c, problems))
+
+
+def _random(port: Port | None, value: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Random test input of a port's type (floats in [-0.5, 0.5) for numeric ports)."""
+    dtype = port.dtype if port is not None else "float64"
+    if dtype in ("str", "bytes"):
+        words = [f"in{int(k)}" for k in rng.integers(0, 1000, value.shape)]
+        return np.array(words if dtype == "str" else [w.encode() for w in words], dtype=object)
+    if dtype == "bool":
+        return rng.random(value.shape) < 0.5
+    if dtype.startswith(("int", "uint")):
+        return rng.integers(0, 100, value.shape).astype(dtype)
+    return rng.uniform(-0.5, 0.5, value.shape)
 
 
 def _same(a: list[dict[str, np.ndarray]], b: list[dict[str, np.ndarray]]) -> bool:

@@ -1,55 +1,55 @@
 """Any FMI 2.0 or 3.0 co-simulation FMU as a component, driven through FMPy.
 
-Scalar variables named ``base[0]``, ``base[1]``, ... (contiguous from 0) become one vector
-port ``base``; other variables become ports of size 1. Ports carry the variable's unit (or
-its declared type's unit). Parameters can be set by name at construction and while running.
-All FMI calls go through FMPy's slave classes, which turn every non-OK status into an
-exception; they are re-raised as :class:`~cosim.errors.FmuError` naming the FMU and time.
+Inputs and outputs become typed ports (:mod:`cosim.fmu.variables`): every FMI 2.0 and 3.0
+value type, FMI 3.0 arrays as one port of all their elements (sizes from fixed dimensions or
+structural parameters), FMI 2.0 scalars ``base[0]``, ``base[1]``, ... as one vector port
+``base``. A ``.`` in a variable name becomes ``_`` in the port name. Ports carry the
+variable's unit (or its declared type's). Parameters (any type, arrays as sequences;
+structural parameters of FMI 3.0, set in configuration mode) are set by name at
+construction and tunable ones while running.
+
+Refused before anything is instantiated, naming the FMU and the variable: model-exchange-only
+and scheduled-execution-only FMUs, FMI 1.0, clocks, unknown types, parameter values of the
+wrong type or out of range. Every failing FMI call becomes an :class:`~cosim.errors.FmuError`
+naming the FMU, the call, the time and the FMU's last log lines. An instance whose
+initialisation failed is freed without ``terminate`` (which the FMI state machines forbid).
 """
 
 from __future__ import annotations
 
-import re
+import logging
 import shutil
-from collections import defaultdict
+from collections import deque
 from collections.abc import Mapping
 from pathlib import Path
 
 from ..component import Component
 from ..errors import FmuError
 from ..ports import Port
+from .variables import PortSpec, check_value, fmi_type, group_ports, variable_size
 
 __all__ = ["FmuComponent"]
 
-_INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+_log = logging.getLogger(__name__)
+_SETTABLE = ("parameter", "structuralParameter")
 
 
-def _unit(v) -> str:
-    if getattr(v, "unit", None):
-        return str(v.unit)
-    dt = getattr(v, "declaredType", None)
-    return str(getattr(dt, "unit", "") or "") if dt is not None else ""
-
-
-def _group(variables) -> list[tuple[str, list, str]]:
-    """``[(port name, [variables in order], unit)]`` grouping ``base[i]`` names."""
-    groups: dict[str, dict[int, object]] = defaultdict(dict)
-    singles = []
-    for v in variables:
-        m = _INDEXED.match(v.name)
-        if m:
-            groups[m.group(1)][int(m.group(2))] = v
-        else:
-            singles.append(v)
-    out = []
-    for base, members in groups.items():
-        if sorted(members) == list(range(len(members))):
-            vs = [members[i] for i in range(len(members))]
-            out.append((base, vs, _unit(vs[0])))
-        else:  # not contiguous: keep them scalar
-            singles.extend(members.values())
-    out += [(v.name, [v], _unit(v)) for v in singles]
-    return out
+def _interface_problem(fmu: str, md) -> str:
+    """Why ``md`` cannot run as a co-simulation slave, ``""`` when it can."""
+    if not md.fmiVersion.startswith(("2", "3")):
+        return f"FMU {fmu} is FMI {md.fmiVersion}; only FMI 2.0 and 3.0 are supported"
+    if md.coSimulation is not None:
+        return ""
+    if getattr(md, "scheduledExecution", None) is not None:
+        return (
+            f"FMU {fmu} offers only scheduled execution (FMI 3.0 <ScheduledExecution>), whose "
+            "model partitions are activated by clocks from a scheduler; cosim steps "
+            "co-simulation FMUs only"
+        )
+    return (
+        f"FMU {fmu} has no co-simulation interface (model exchange only); export it as "
+        "co-simulation or wrap it with a solver"
+    )
 
 
 class FmuComponent(Component):
@@ -62,9 +62,16 @@ class FmuComponent(Component):
     path
         The ``.fmu`` file.
     step
-        Communication step (s), ``None``: the FMU's default experiment step size.
+        Communication step (s). ``None``: the default experiment's step size, else (FMI 3.0)
+        the FMU's ``fixedInternalStepSize``.
     parameters
-        ``{variable name: value}`` set before initialisation.
+        ``{variable name: value}`` set before initialisation: numbers, integers, booleans,
+        strings or bytes by the variable's type, a sequence for an array variable.
+
+    Raises
+    ------
+    FmuError
+        Missing file, unreadable or unsupported FMU, bad parameter, failing FMI call.
     """
 
     def __init__(
@@ -72,107 +79,241 @@ class FmuComponent(Component):
         name: str,
         path: str | Path,
         step: float | None = None,
-        parameters: Mapping[str, float] | None = None,
+        parameters: Mapping[str, object] | None = None,
     ) -> None:
         import fmpy
 
         self.path = Path(path)
+        self.fmu = None
+        self._unzipped = None
+        self._state = "none"  # none -> instantiated -> initialized (-> failed)
+        label = repr(str(self.path))
         if not self.path.is_file():
-            raise FmuError(f"FMU {str(self.path)!r} does not exist")
+            raise FmuError(f"FMU {label} does not exist")
         try:
             md = fmpy.read_model_description(str(self.path))
         except Exception as e:  # noqa: BLE001 - FMPy raises many types
-            raise FmuError(f"cannot read the model description of {str(self.path)!r}: {e}") from e
-        if md.coSimulation is None:
-            raise FmuError(
-                f"FMU {str(self.path)!r} has no co-simulation interface (model exchange only); "
-                "export it as co-simulation or wrap it with a solver"
-            )
-        if step is None:
-            de = md.defaultExperiment
-            step = float(de.stepSize) if de is not None and de.stepSize else None
-            if step is None:
-                raise FmuError(f"FMU {str(self.path)!r} gives no default step size; pass step=...")
+            raise FmuError(f"cannot read the model description of {label}: {e}") from e
+        problem = _interface_problem(label, md)
+        if problem:
+            raise FmuError(problem)
         self.md = md
         self.version = md.fmiVersion
+        self._v3 = self.version.startswith("3")
+        clocks = [v.name for v in md.modelVariables if v.type == "Clock"]
+        if clocks:
+            raise FmuError(
+                f"FMU {label}: variable {clocks[0]!r} is a Clock; FMI 3.0 clocks (event mode, "
+                f"clocked partitions) are not supported ({len(clocks)} clock variable(s))"
+            )
+        step = self._default_step(label, md) if step is None else step
         by_name = {v.name: v for v in md.modelVariables}
-        ins = _group([v for v in md.modelVariables if v.causality == "input"])
-        outs = _group([v for v in md.modelVariables if v.causality == "output"])
-        super().__init__(
-            name,
-            step,
-            [Port(n, len(vs), u) for n, vs, u in ins],
-            [Port(n, len(vs), u) for n, vs, u in outs],
-        )
-        self._in = [(self.u[n], [v.valueReference for v in vs]) for n, vs, _u in ins]
-        self._out = [(self.y[n], [v.valueReference for v in vs]) for n, vs, _u in outs]
-        self.parameters = dict(parameters or {})
-        unknown = [k for k in self.parameters if k not in by_name]
+        params = dict(parameters or {})
+        unknown = [k for k in params if k not in by_name]
         if unknown:
             raise FmuError(
-                f"FMU {str(self.path)!r} has no variable(s) {unknown}; parameters: "
-                f"{sorted(v.name for v in md.modelVariables if v.causality == 'parameter')}"
+                f"FMU {label} has no variable(s) {unknown}; parameters: "
+                f"{sorted(v.name for v in md.modelVariables if v.causality in _SETTABLE)}"
             )
-        self._vr = {v.name: v.valueReference for v in md.modelVariables}
+        structural = {k: params[k] for k in params if by_name[k].causality == "structuralParameter"}
+        # typed, size-checked parameter values: [(variable, accessor, values)]
+        self._structural = []
+        self._params = []
+        for k, value in params.items():
+            v = by_name[k]
+            if v.causality not in _SETTABLE and v.causality != "input":
+                raise FmuError(
+                    f"FMU {label}: variable {k!r} has causality {v.causality!r}; only "
+                    "parameters, structural parameters and inputs can be set"
+                )
+            t = fmi_type(label, self.version, v)
+            vals = check_value(label, v, t, value, variable_size(label, v, structural))
+            (self._structural if k in structural else self._params).append((v, t.accessor, vals))
+        self.parameters = params
+        specs = {}
+        for causality in ("input", "output"):
+            vs = [v for v in md.modelVariables if v.causality == causality]
+            specs[causality] = group_ports(label, self.version, vs, structural)
+        ports = {c: [self._port(label, s) for s in specs[c]] for c in specs}
+        super().__init__(name, step, ports["input"], ports["output"])
+        self._in = [
+            (self.u[p.name], s) for p, s in zip(ports["input"], specs["input"], strict=True)
+        ]
+        self._out = [
+            (self.y[p.name], s) for p, s in zip(ports["output"], specs["output"], strict=True)
+        ]
+        self._by_name = by_name
         self.supports_state = bool(md.coSimulation.canGetAndSetFMUstate)
+        self._messages: deque[str] = deque(maxlen=8)
         self._unzipped = fmpy.extract(str(self.path))
-        cls = fmpy.fmi3.FMU3Slave if self.version.startswith("3") else fmpy.fmi2.FMU2Slave
-        self.fmu = cls(
-            guid=md.guid if not self.version.startswith("3") else md.instantiationToken,
-            unzipDirectory=self._unzipped,
-            modelIdentifier=md.coSimulation.modelIdentifier,
-            instanceName=name,
-        )
-        self.fmu.instantiate()
-        self._started = False
-        self._reset()
+        try:
+            self._instantiate(name)
+            self._reset()
+        except BaseException:
+            self.close()
+            raise
 
+    # ------------------------------------------------------------------ construction
+    @staticmethod
+    def _default_step(label: str, md) -> float:
+        de = md.defaultExperiment
+        if de is not None and de.stepSize:
+            return float(de.stepSize)
+        fixed = getattr(md.coSimulation, "fixedInternalStepSize", None)
+        if fixed:
+            return float(fixed)
+        raise FmuError(
+            f"FMU {label} gives no default step size (no DefaultExperiment stepSize"
+            f"{', no fixedInternalStepSize' if md.fmiVersion.startswith('3') else ''}); "
+            "pass step=..."
+        )
+
+    @staticmethod
+    def _port(label: str, s: PortSpec) -> Port:
+        name = s.name.replace(".", "_")
+        try:
+            return Port(name, s.size, s.unit, s.description, s.dtype)
+        except ValueError as e:
+            raise FmuError(f"FMU {label}: variable {s.name!r} cannot be a port: {e}") from None
+
+    def _logger(self, status: int, message: bytes | str | None) -> None:
+        text = message.decode("utf-8", "replace") if isinstance(message, bytes) else message
+        label = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"][status % 6]
+        self._messages.append(f"[{label}] {text}")
+        # warnings go to the log; errors are part of the FmuError raised for the failing call
+        _log.log(logging.WARNING if status == 1 else logging.DEBUG, "FMU %s: %s", self.name, text)
+
+    def _instantiate(self, name: str) -> None:
+        import fmpy.fmi2
+        import fmpy.fmi3
+
+        md = self.md
+        ident = md.coSimulation.modelIdentifier
+        if self._v3:
+            self.fmu = fmpy.fmi3.FMU3Slave(
+                guid=md.instantiationToken,
+                unzipDirectory=self._unzipped,
+                modelIdentifier=ident,
+                instanceName=name,
+            )
+            # keep the callback alive with the component (FMPy keeps a reference too)
+            self._log_cb = lambda env, status, cat, msg: self._logger(status, msg)
+            self._call("instantiate", self.fmu.instantiate, False, False, False, False,
+                       self._log_cb)  # fmt: skip
+        else:
+            from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+
+            cb = fmi2CallbackFunctions()
+            cb.logger = fmi2CallbackLoggerTYPE(
+                lambda env, inst, status, cat, msg: self._logger(status, msg)
+            )
+            cb.allocateMemory = fmpy.fmi2.defaultCallbacks.allocateMemory
+            cb.freeMemory = fmpy.fmi2.defaultCallbacks.freeMemory
+            try:
+                from ctypes import byref
+
+                from fmpy.logging import addLoggerProxy
+
+                addLoggerProxy(byref(cb))
+            except Exception:  # noqa: BLE001, S110 - unformatted messages are still logged
+                pass
+            self._callbacks = cb
+            self.fmu = fmpy.fmi2.FMU2Slave(
+                guid=md.guid,
+                unzipDirectory=self._unzipped,
+                modelIdentifier=ident,
+                instanceName=name,
+            )
+            self._call("instantiate", self.fmu.instantiate, False, cb)
+        self._state = "instantiated"
+
+    # ------------------------------------------------------------------ FMI calls
     def _call(self, what: str, fn, *args):
         try:
             return fn(*args)
+        except FmuError:
+            raise
         except Exception as e:  # noqa: BLE001 - FMPy raises FMICallException and others
+            if self._state == "initialized":
+                self._state = "failed"
+            log = "; FMU log: " + " | ".join(self._messages) if self._messages else ""
             raise FmuError(
-                f"FMU {self.name!r} ({self.path.name}): {what} failed at t = {self.time} s: {e}"
+                f"FMU {self.name!r} ({self.path.name}): {what} failed at t = {self.time} s: "
+                f"{e}{log}"
             ) from e
 
+    def _get_values(self, spec: PortSpec) -> list:
+        fn = getattr(self.fmu, f"get{spec.accessor}")
+        if self._v3:
+            return self._call(f"get {spec.name}", fn, list(spec.refs), spec.size)
+        return self._call(f"get {spec.name}", fn, list(spec.refs))
+
+    def _set_values(self, what: str, accessor: str, refs: list[int], values: list) -> None:
+        self._call(what, getattr(self.fmu, f"set{accessor}"), refs, values)
+
+    # ------------------------------------------------------------------ life cycle
     def _reset(self) -> None:
         f = self.fmu
-        if self._started:
+        for arr, spec in self._in:  # inputs start at the FMU's start values
+            arr[:] = spec.start
+        if self._state in ("initialized", "failed"):
             self._call("reset", f.reset)
-        if self.version.startswith("3"):
+            self._state = "instantiated"
+        if self._structural:
+            self._call("enterConfigurationMode", f.enterConfigurationMode)
+            for v, acc, vals in self._structural:
+                what = f"set structural parameter {v.name}"
+                self._set_values(what, acc, [v.valueReference], vals)
+            self._call("exitConfigurationMode", f.exitConfigurationMode)
+        if self._v3:
             self._call("enterInitializationMode", f.enterInitializationMode, None, 0.0, None)
         else:
             self._call("setupExperiment", f.setupExperiment, None, 0.0)
             self._call("enterInitializationMode", f.enterInitializationMode)
-        self._set_params(self.parameters)
+        for v, acc, vals in self._params:
+            self._set_values(f"set parameter {v.name}", acc, [v.valueReference], vals)
         self._call("exitInitializationMode", f.exitInitializationMode)
-        self._started = True
+        self._state = "initialized"
         self._read()
 
-    def _set_params(self, params: Mapping[str, float]) -> None:
-        if params:
-            setter = self.fmu.setFloat64 if self.version.startswith("3") else self.fmu.setReal
-            self._call(
-                "set parameters",
-                setter,
-                [self._vr[k] for k in params],
-                [float(v) for v in params.values()],
-            )
-
-    def set_parameters(self, params: Mapping[str, float]) -> None:
-        """Change (tunable) parameters while running."""
-        self._set_params(params)
+    def set_parameters(self, params: Mapping[str, object]) -> None:
+        """Change tunable parameters while running (typed and checked like at construction)."""
+        label = repr(str(self.path))
+        todo = []
+        for k, value in params.items():
+            v = self._by_name.get(k)
+            if v is None or v.causality != "parameter":
+                raise FmuError(f"FMU {label} has no parameter {k!r}")
+            if v.variability != "tunable":
+                raise FmuError(
+                    f"FMU {label}: parameter {k!r} is {v.variability}, not tunable; pass it "
+                    "at construction instead"
+                )
+            t = fmi_type(label, self.version, v)
+            size = variable_size(label, v, self.parameters)
+            todo.append((v, t.accessor, check_value(label, v, t, value, size)))
+        for v, acc, vals in todo:
+            self._set_values(f"set parameter {v.name}", acc, [v.valueReference], vals)
 
     def _read(self) -> None:
-        get = self.fmu.getFloat64 if self.version.startswith("3") else self.fmu.getReal
-        for arr, vrs in self._out:
-            arr[:] = self._call("get outputs", get, vrs)
+        for arr, spec in self._out:
+            arr[:] = self._get_values(spec)
 
     def _step(self, t: float, dt: float) -> None:
-        put = self.fmu.setFloat64 if self.version.startswith("3") else self.fmu.setReal
-        for arr, vrs in self._in:
-            self._call("set inputs", put, vrs, arr.tolist())
-        self._call("doStep", self.fmu.doStep, t, dt)
+        for arr, spec in self._in:
+            vals = arr.tolist()
+            if spec.dtype == "str":
+                vals = [str(x) for x in vals]
+            elif spec.dtype == "bytes":
+                vals = [bytes(x) for x in vals]
+            self._set_values(f"set input {spec.name}", spec.accessor, list(spec.refs), vals)
+        res = self._call("doStep", self.fmu.doStep, t, dt)
+        if self._v3 and res[1]:
+            self._state = "failed"
+            raise FmuError(
+                f"FMU {self.name!r} ({self.path.name}) asked to terminate the simulation at "
+                f"t = {t + dt} s"
+            )
         self._read()
 
     def _get(self):
@@ -182,15 +323,23 @@ class FmuComponent(Component):
         self._call("setFMUstate", self.fmu.setFMUState, inner)
 
     def close(self) -> None:
-        """Terminate and free the FMU instance, delete the extracted files."""
-        if getattr(self, "fmu", None) is not None:
+        """Terminate (when initialised) and free the FMU instance, delete the extracted files."""
+        f, self.fmu = getattr(self, "fmu", None), None
+        if f is not None:
             try:
-                self.fmu.terminate()
-                self.fmu.freeInstance()
+                if self._state == "initialized":
+                    f.terminate()
             except Exception:  # noqa: BLE001, S110 - closing a failed FMU must not raise
                 pass
-            self.fmu = None
+            try:
+                if self._state != "none":
+                    f.freeInstance()
+            except Exception:  # noqa: BLE001, S110
+                pass
+        self._state = "none"
+        if getattr(self, "_unzipped", None):
             shutil.rmtree(self._unzipped, ignore_errors=True)
+            self._unzipped = None
 
     def __del__(self) -> None:
         self.close()
