@@ -246,7 +246,10 @@ class FmuComponent(Component):
         fn = getattr(self.fmu, f"get{spec.accessor}")
         if self._v3:
             return self._call(f"get {spec.name}", fn, list(spec.refs), spec.size)
-        return self._call(f"get {spec.name}", fn, list(spec.refs))
+        vals = self._call(f"get {spec.name}", fn, list(spec.refs))
+        if spec.dtype == "str":  # FMPy's FMI 2.0 getString returns undecoded bytes
+            vals = [b.decode("utf-8") if isinstance(b, bytes) else (b or "") for b in vals]
+        return vals
 
     def _set_values(self, what: str, accessor: str, refs: list[int], values: list) -> None:
         self._call(what, getattr(self.fmu, f"set{accessor}"), refs, values)
