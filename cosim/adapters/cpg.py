@@ -29,33 +29,50 @@ from ..component import Component
 from ..links import LinkSettings
 from ..ports import Port
 
-__all__ = ["CpgModule", "DistributedCpg", "distributed_cpg"]
+__all__ = [
+    "CpgModule",
+    "DistributedCpg",
+    "distributed_cpg",
+    "module_function",
+    "module_step_function",
+    "module_theta",
+]
 
 _COMPILED: dict[tuple[int, str], ca.Function] = {}
 
 
-def module_step_function(k: int, method: str = "euler") -> ca.Function:
-    """Compiled ``(s, p, dt) -> (s_next, theta_next)`` of one oscillator with ``k`` inputs.
+def module_theta(s: ca.SX | ca.MX) -> ca.SX | ca.MX:
+    """Set-point ``theta = x + r cos(phi)`` (rad) of an oscillator state ``(phi, r, dr, x, dx)``."""
+    return s[3] + s[1] * ca.cos(s[0])
 
+
+def module_function(k: int, method: str = "euler") -> ca.Function:
+    """Symbolic ``(s, p, dt) -> (s_next, theta_next)`` of one oscillator with ``k`` inputs.
+
+    The one packing of a CPG module, used by :class:`CpgModule` (compiled) and by the FMU
+    model :func:`cosim.fmu.cpg_module_model`.
     ``p = [omega, R, X, a_r, a_x, (phi_1, r_1), ..., (phi_k, r_k), w (k), bias (k)]``: each
     neighbour's ``(phi_j, r_j)`` pair is contiguous, so a module's input port can be a view
     of its slot and links write straight into the compiled function's buffer.
     """
+    osc = oscillator_function(k)
+    s = ca.SX.sym("s", 5)
+    p = ca.SX.sym("p", 5 + 4 * k)
+    pairs = p[5 : 5 + 2 * k]
+    parts = [p[0:3], p[3:5], pairs[0::2], pairs[1::2]]
+    parts += [p[5 + 2 * k : 5 + 3 * k], p[5 + 3 * k : 5 + 4 * k]]
+    f = ca.Function(f"cpg_module_k{k}", [s, p], [osc(s, *parts)])
+    step = discrete_step(f, method)
+    dt = ca.SX.sym("dt")
+    sn = step(s, p, dt)
+    return ca.Function(f"cpg_module_k{k}_{method}", [s, p, dt], [sn, module_theta(sn)])
+
+
+def module_step_function(k: int, method: str = "euler") -> ca.Function:
+    """:func:`module_function` compiled to C (cached per ``(k, method)``)."""
     key = (k, method)
     if key not in _COMPILED:
-        osc = oscillator_function(k)
-        s = ca.SX.sym("s", 5)
-        p = ca.SX.sym("p", 5 + 4 * k)
-        pairs = p[5 : 5 + 2 * k]
-        parts = [p[0:3], p[3:5], pairs[0::2], pairs[1::2]]
-        parts += [p[5 + 2 * k : 5 + 3 * k], p[5 + 3 * k : 5 + 4 * k]]
-        f = ca.Function(f"cpg_module_k{k}", [s, p], [osc(s, *parts)])
-        step = discrete_step(f, method)
-        dt = ca.SX.sym("dt")
-        sn = step(s, p, dt)
-        theta = sn[3] + sn[1] * ca.cos(sn[0])
-        g = ca.Function(f"cpg_module_k{k}_{method}", [s, p, dt], [sn, theta])
-        _COMPILED[key] = compile_function(g)
+        _COMPILED[key] = compile_function(module_function(k, method))
     return _COMPILED[key]
 
 
@@ -143,7 +160,7 @@ class CpgModule(Component):
 
     def _reset(self) -> None:
         self._s_in[:] = self.x0  # also sets the output pr
-        self._theta[0] = self.x0[3] + self.x0[1] * np.cos(self.x0[0])
+        self._theta[0] = self.x0[3] + self.x0[1] * np.cos(self.x0[0])  # = module_theta(x0)
 
     def _step(self, t: float, dt: float) -> None:
         # inputs are already in the parameter buffer; theta lands in its output port

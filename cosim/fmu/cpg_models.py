@@ -7,8 +7,9 @@ from collections.abc import Sequence
 import casadi as ca
 import numpy as np
 
-from oscillators import CpgNetwork, discrete_step, oscillator_function
+from oscillators import CpgNetwork, discrete_step
 
+from ..adapters.cpg import module_function, module_theta
 from .export import FmuModel, Variable
 
 __all__ = ["cpg_module_model", "cpg_network_model"]
@@ -35,19 +36,14 @@ def cpg_module_model(
     ``R``, ``X`` (rad), ``a_r``, ``a_x`` (1/s), ``w_<j>`` (1/s), ``bias_<j>`` (rad).
     """
     k = len(neighbours)
-    osc = oscillator_function(k)
+    one = module_function(k, method)  # the packing CpgModule runs
     s = ca.SX.sym("s", 5)
-    pf = ca.SX.sym("p", 5 + 4 * k)
-    parts = [pf[0:3], pf[3:5]] + [pf[5 + m * k : 5 + (m + 1) * k] for m in range(4)]
-    f = ca.Function(f"cpg_module_k{k}", [s, pf], [osc(s, *parts)])
-    one = discrete_step(f, method)
-    u = ca.SX.sym("u", 2 * k)
-    p = ca.SX.sym("q", 5 + 2 * k)
+    u = ca.SX.sym("u", 2 * k)  # (phi_j, r_j) pairs, as in the module's parameter vector
+    p = ca.SX.sym("q", 5 + 2 * k)  # omega, R, X, a_r, a_x, w (k), bias (k)
     h = ca.SX.sym("dt")
-    full = ca.vertcat(p[0:5], u[0::2], u[1::2], p[5:])
-    step = ca.Function("step", [s, u, p, h], [one(s, full, h)])
-    theta = s[3] + s[1] * ca.cos(s[0])
-    out = ca.Function("out", [s, u, p], [ca.vertcat(s[0], s[1], theta)])
+    s_next, _theta = one(s, ca.vertcat(p[0:5], u, p[5:]), h)
+    step = ca.Function("step", [s, u, p, h], [s_next])
+    out = ca.Function("out", [s, u, p], [ca.vertcat(s[0], s[1], module_theta(s))])
     names = [n for n, _w, _b in neighbours]
     params = [
         Variable("omega", omega, "rad/s", "intrinsic frequency"),
