@@ -245,8 +245,8 @@ class FmuComponent(Component):
     def _get_values(self, spec: PortSpec) -> list:
         fn = getattr(self.fmu, f"get{spec.accessor}")
         if self._v3:
-            return self._call(f"get {spec.name}", fn, list(spec.refs), spec.size)
-        vals = self._call(f"get {spec.name}", fn, list(spec.refs))
+            return self._call(f"get {spec.name} ({spec.fmi_type})", fn, list(spec.refs), spec.size)
+        vals = self._call(f"get {spec.name} ({spec.fmi_type})", fn, list(spec.refs))
         if spec.dtype == "str":  # FMPy's FMI 2.0 getString returns undecoded bytes
             vals = [b.decode("utf-8") if isinstance(b, bytes) else (b or "") for b in vals]
         return vals
@@ -309,7 +309,8 @@ class FmuComponent(Component):
                 vals = [str(x) for x in vals]
             elif spec.dtype == "bytes":
                 vals = [bytes(x) for x in vals]
-            self._set_values(f"set input {spec.name}", spec.accessor, list(spec.refs), vals)
+            what = f"set input {spec.name} ({spec.fmi_type})"
+            self._set_values(what, spec.accessor, list(spec.refs), vals)
         res = self._call("doStep", self.fmu.doStep, t, dt)
         if self._v3 and res[1]:
             self._state = "failed"

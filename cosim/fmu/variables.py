@@ -208,6 +208,7 @@ class PortSpec:
     refs: tuple[int, ...]
     description: str = ""
     start: tuple = ()
+    fmi_type: str = ""
 
 
 def _unit(v) -> str:
@@ -257,6 +258,7 @@ def group_ports(
                 tuple(int(v.valueReference) for v in vs),
                 str(getattr(v0, "description", "") or ""),
                 tuple(x for v in vs for x in start_values(v, t, size // len(vs))),
+                str(v0.type),
             )
         )
     return out

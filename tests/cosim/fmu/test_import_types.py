@@ -154,7 +154,9 @@ def test_bad_parameter_values_name_the_variable_and_type(test_fmus, fmu, params,
 def test_failing_call_names_the_variable_and_the_fmu_log(test_fmus):
     c = FmuComponent("t", test_fmus["typed3"])
     c.u["e"][0] = 7  # not an item of the enumeration: the FMU refuses it
-    with pytest.raises(FmuError, match=r"set input e failed.*FMU log: .*items are 1\.\.3"):
+    with pytest.raises(
+        FmuError, match=r"set input e \(Enumeration\) failed.*FMU log: .*items are 1\.\.3"
+    ):
         c.do_step(0.0, 0.05)
     c.close()
 
