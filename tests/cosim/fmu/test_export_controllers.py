@@ -140,3 +140,28 @@ def test_exported_controller_parameters_are_tunable_by_name(exported):
     got = np.column_stack([res[f"theta[{i}]"] for i in range(3)])
     np.testing.assert_allclose(got, ref, rtol=0, atol=TOL)
     assert got[:, 2].max() <= 0.2 + 1e-15
+
+
+def test_fmi3_export_rebuilds_from_its_sources_with_fmpy(exported, tmp_path):
+    import shutil
+    import zipfile
+
+    from fmpy.build import build_platform_binary
+
+    c, p, limits, path = exported("waveform", "3.0")
+    unz = tmp_path / "unz"
+    with zipfile.ZipFile(path) as z:
+        z.extractall(unz)
+    (unz / "binaries" / "x86_64-linux" / "waveform_ctl.so").unlink()
+    (tmp_path / "build").mkdir()
+    build_platform_binary(unz.resolve(), build_dir=(tmp_path / "build").resolve())
+    rebuilt = tmp_path / "rebuilt.fmu"
+    shutil.make_archive(str(rebuilt.with_suffix("")), "zip", unz)
+    rebuilt.with_suffix(".zip").rename(rebuilt)
+    a, b = FmuComponent("a", rebuilt), FmuComponent("b", path)
+    for k in range(50):
+        a.do_step(k * DT, DT)
+        b.do_step(k * DT, DT)
+    np.testing.assert_allclose(a.y["theta"], b.y["theta"], rtol=0, atol=1e-12)
+    a.close()
+    b.close()
