@@ -112,8 +112,9 @@ def fmi_headers() -> Path:
     import fmpy
 
     folder = Path(fmpy.__file__).parent / "c-code"
-    if not (folder / "fmi2Functions.h").exists():
-        raise FmuError(f"FMI 2.0 headers not found in {folder} (is FMPy installed?)")
+    missing = [h for hs in _HEADERS.values() for h in hs if not (folder / h).exists()]
+    if missing:
+        raise FmuError(f"FMI headers {missing} not found in {folder} (is FMPy installed?)")
     return folder
 
 
