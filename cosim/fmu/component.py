@@ -23,6 +23,8 @@ from collections import deque
 from collections.abc import Mapping
 from pathlib import Path
 
+import numpy as np
+
 from ..component import Component
 from ..errors import FmuError
 from ..ports import Port
@@ -121,10 +123,11 @@ class FmuComponent(Component):
         self._params = []
         for k, value in params.items():
             v = by_name[k]
-            if v.causality not in _SETTABLE and v.causality != "input":
+            if v.causality not in _SETTABLE:
+                hint = "; write it to the input port instead" if v.causality == "input" else ""
                 raise FmuError(
                     f"FMU {label}: variable {k!r} has causality {v.causality!r}; only "
-                    "parameters, structural parameters and inputs can be set"
+                    f"parameters and structural parameters can be set{hint}"
                 )
             t = fmi_type(label, self.version, v)
             vals = check_value(label, v, t, value, variable_size(label, v, structural))
@@ -142,6 +145,7 @@ class FmuComponent(Component):
         self._out = [
             (self.y[p.name], s) for p, s in zip(ports["output"], specs["output"], strict=True)
         ]
+        self._in_batches, self._out_batches = _batches(self._in), _batches(self._out)
         self._by_name = by_name
         self.supports_state = bool(md.coSimulation.canGetAndSetFMUstate)
         self._messages: deque[str] = deque(maxlen=8)
@@ -234,22 +238,22 @@ class FmuComponent(Component):
         except FmuError:
             raise
         except Exception as e:  # noqa: BLE001 - FMPy raises FMICallException and others
-            if self._state == "initialized":
-                self._state = "failed"
-            log = "; FMU log: " + " | ".join(self._messages) if self._messages else ""
-            raise FmuError(
-                f"FMU {self.name!r} ({self.path.name}): {what} failed at t = {self.time} s: "
-                f"{e}{log}"
-            ) from e
+            raise self._error(what, e) from e
+
+    def _error(self, what: str, e: Exception) -> FmuError:
+        if self._state == "initialized":
+            self._state = "failed"
+        log = "; FMU log: " + " | ".join(self._messages) if self._messages else ""
+        return FmuError(
+            f"FMU {self.name!r} ({self.path.name}): {what} failed at t = {self.time} s: {e}{log}"
+        )
 
     def _get_values(self, spec: PortSpec) -> list:
         fn = getattr(self.fmu, f"get{spec.accessor}")
+        what = f"get {spec.name} ({spec.fmi_type})"
         if self._v3:
-            return self._call(f"get {spec.name} ({spec.fmi_type})", fn, list(spec.refs), spec.size)
-        vals = self._call(f"get {spec.name} ({spec.fmi_type})", fn, list(spec.refs))
-        if spec.dtype == "str":  # FMPy's FMI 2.0 getString returns undecoded bytes
-            vals = [b.decode("utf-8") if isinstance(b, bytes) else (b or "") for b in vals]
-        return vals
+            return self._call(what, fn, list(spec.refs), spec.size)
+        return _decoded(spec.dtype, self._call(what, fn, list(spec.refs)))
 
     def _set_values(self, what: str, accessor: str, refs: list[int], values: list) -> None:
         self._call(what, getattr(self.fmu, f"set{accessor}"), refs, values)
@@ -299,18 +303,32 @@ class FmuComponent(Component):
             self._set_values(f"set parameter {v.name}", acc, [v.valueReference], vals)
 
     def _read(self) -> None:
-        for arr, spec in self._out:
-            arr[:] = self._get_values(spec)
+        # one FMI call per value type; on failure, port by port to name the variable
+        for acc, refs, size, group in self._out_batches:
+            try:
+                fn = getattr(self.fmu, f"get{acc}")
+                vals = fn(refs, size) if self._v3 else fn(refs)
+            except Exception as e:  # noqa: BLE001 - redone port by port to name the variable
+                for arr, spec in group:
+                    arr[:] = self._get_values(spec)
+                raise self._error(f"get outputs ({acc})", e) from e
+            if not self._v3:
+                vals = _decoded(group[0][1].dtype, vals)
+            off = 0
+            for arr, spec in group:
+                arr[:] = vals[off : off + spec.size]
+                off += spec.size
 
     def _step(self, t: float, dt: float) -> None:
-        for arr, spec in self._in:
-            vals = arr.tolist()
-            if spec.dtype == "str":
-                vals = [str(x) for x in vals]
-            elif spec.dtype == "bytes":
-                vals = [bytes(x) for x in vals]
-            what = f"set input {spec.name} ({spec.fmi_type})"
-            self._set_values(what, spec.accessor, list(spec.refs), vals)
+        for acc, refs, _size, group in self._in_batches:
+            vals = [x for arr, spec in group for x in _plain(spec.dtype, arr)]
+            try:
+                getattr(self.fmu, f"set{acc}")(refs, vals)
+            except Exception as e:  # noqa: BLE001 - redone port by port to name the variable
+                for arr, spec in group:
+                    what = f"set input {spec.name} ({spec.fmi_type})"
+                    self._set_values(what, spec.accessor, list(spec.refs), _plain(spec.dtype, arr))
+                raise self._error(f"set inputs ({acc})", e) from e
         res = self._call("doStep", self.fmu.doStep, t, dt)
         if self._v3 and res[1]:
             self._state = "failed"
@@ -347,3 +365,30 @@ class FmuComponent(Component):
 
     def __del__(self) -> None:
         self.close()
+
+
+def _batches(items: list[tuple[np.ndarray, PortSpec]]) -> list:
+    """Ports grouped by FMI accessor: ``[(accessor, refs, n values, [(array, spec)])]``."""
+    groups: dict[str, list[tuple[np.ndarray, PortSpec]]] = {}
+    for arr, spec in items:
+        groups.setdefault(spec.accessor, []).append((arr, spec))
+    return [
+        (acc, [r for _a, s in g for r in s.refs], sum(s.size for _a, s in g), g)
+        for acc, g in groups.items()
+    ]
+
+
+def _plain(dtype: str, arr: np.ndarray) -> list:
+    """Port values as the Python values FMPy's setters take."""
+    if dtype == "str":
+        return [str(x) for x in arr]
+    if dtype == "bytes":
+        return [bytes(x) for x in arr]
+    return arr.tolist()
+
+
+def _decoded(dtype: str, vals: list) -> list:
+    """FMPy's FMI 2.0 ``getString`` returns undecoded bytes."""
+    if dtype != "str":
+        return vals
+    return [b.decode("utf-8") if isinstance(b, bytes) else (b or "") for b in vals]

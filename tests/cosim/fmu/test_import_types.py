@@ -144,6 +144,7 @@ def test_typed_ports_in_the_master(test_fmus):
         ("typed2", {"level": 0}, r"'level' \(Enumeration\) needs one of the items"),
         ("typed2", {"prefix": b"x"}, r"variable 'prefix' \(String\) needs a string"),
         ("typed2", {"y": 1.0}, r"variable 'y' has causality 'output'"),
+        ("typed2", {"x": 1.0}, r"variable 'x' has causality 'input'.*write it to the input port"),
     ],
 )
 def test_bad_parameter_values_name_the_variable_and_type(test_fmus, fmu, params, match):
