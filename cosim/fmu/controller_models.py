@@ -70,7 +70,7 @@ def controller_model(
     out = ca.Function("out", [x, u, p], [x[nx : nx + n]])
     mods = c.modules
     params_v = [
-        Variable(s.name, float(v), _unit(s.unit), s.doc)
+        Variable(s.name, float(v), _unit(s.unit), s.doc, s.lower, s.upper)
         for s, v in zip(c.layout.specs, p0, strict=True)
     ]
     params_v += [

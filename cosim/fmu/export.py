@@ -14,6 +14,7 @@ internal steps and rejects communication steps that are not whole multiples of `
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import shutil
@@ -47,12 +48,28 @@ _STRUCTURED = re.compile(rf"^{_PART}(\.{_PART})*$")
 
 @dataclass(frozen=True)
 class Variable:
-    """One scalar FMU variable: name, start value, unit, description."""
+    """One scalar FMU variable: name, start value, unit, description, optional bounds.
+
+    ``min`` / ``max`` (declared in the model description, for other tools to check) are
+    given for parameters with finite bounds; ``None`` declares none.
+    """
 
     name: str
     start: float = 0.0
     unit: str = ""
     description: str = ""
+    min: float | None = None
+    max: float | None = None
+
+
+def _bounds(vs: Sequence[Variable]) -> str:
+    """``min``/``max`` attributes shared by every variable of ``vs`` ("" where they differ)."""
+    out = ""
+    for key in ("min", "max"):
+        vals = {getattr(v, key) for v in vs}
+        if len(vals) == 1 and (x := vals.pop()) is not None and math.isfinite(x):
+            out += f' {key}="{float(x)!r}"'
+    return out
 
 
 @dataclass(frozen=True)
@@ -221,7 +238,7 @@ def _source(model: FmuModel, guid: str, fmi_version: str = "2.0") -> str:
 def _xml(model: FmuModel, guid: str, source_name: str) -> str:
     rows, index = [], {}
 
-    def var(name, vr, causality, variability, start=None, unit="", desc="", initial=None):
+    def var(name, vr, causality, variability, start=None, unit="", desc="", initial=None, b=""):
         attrs = (
             f'name={quoteattr(name)} valueReference="{vr}" causality="{causality}" '
             f'variability="{variability}"'
@@ -235,6 +252,7 @@ def _xml(model: FmuModel, guid: str, source_name: str) -> str:
             real += f" unit={quoteattr(unit)}"
         if start is not None:
             real += f' start="{float(start)!r}"'
+        real += b
         rows.append(f"    <ScalarVariable {attrs}>{real}/></ScalarVariable>")
         index[name] = len(rows)
 
@@ -245,7 +263,7 @@ def _xml(model: FmuModel, guid: str, source_name: str) -> str:
         len(model.outputs),
     )
     for k, v in enumerate(model.parameters):
-        var(v.name, k, "parameter", "tunable", v.start, v.unit, v.description)
+        var(v.name, k, "parameter", "tunable", v.start, v.unit, v.description, b=_bounds([v]))
     for k, v in enumerate(model.states):
         var(
             _initial_name(v.name),
@@ -353,6 +371,7 @@ def _xml3(model: FmuModel, token: str) -> str:
                 attrs += ' start="' + " ".join(repr(float(v.start)) for v in group) + '"'
             if v0.unit:
                 attrs += f" unit={quoteattr(v0.unit)}"
+            attrs += _bounds(group)
             desc = v0.description if n == 1 else (v0.description.split(" of ")[0] or name)
             if desc:
                 attrs += f" description={quoteattr(desc)}"

@@ -22,6 +22,7 @@ from oscillators.controllers import (
     NeuralOscillatorController,
     ServoLimits,
     SinusoidalController,
+    WalkingController,
 )
 
 DT, STEPS, TOL = 0.01, 200, 1e-9
@@ -34,6 +35,7 @@ FAMILIES = {
     "invsin": lambda: InverseSinusoidalController(2),
     "waveform": lambda: FeatureWaveformController(2),
     "cpg": lambda: CpgController(chain(3, 5.0, 2 * math.pi / 3)),
+    "walking": lambda: WalkingController(),  # the HOAP-3 waveform controller, 10 joints
 }
 
 
@@ -140,6 +142,9 @@ def test_exported_controller_parameters_are_tunable_by_name(exported):
     got = np.column_stack([res[f"theta[{i}]"] for i in range(3)])
     np.testing.assert_allclose(got, ref, rtol=0, atol=TOL)
     assert got[:, 2].max() <= 0.2 + 1e-15
+    md = fmpy.read_model_description(str(path))
+    a1 = next(v for v in md.modelVariables if v.name == "A[1]")
+    assert (float(a1.min), float(a1.max)) == (0.0, math.pi / 2)  # the spec's bounds
 
 
 def test_fmi3_export_rebuilds_from_its_sources_with_fmpy(exported, tmp_path):

@@ -215,3 +215,17 @@ def test_unsupported_fmus_are_refused_with_the_reason(xml_fmu, iface, var, match
     assert fmpy.read_model_description(str(path)) is not None  # a valid description
     with pytest.raises(FmuError, match=match):
         FmuComponent("x", path, step=0.1)
+
+
+def test_fmi2_no_terminate_after_a_failed_initialisation(test_fmus, monkeypatch):
+    import fmpy.fmi2
+
+    calls = []
+    orig = fmpy.fmi2.FMU2Slave.terminate
+    monkeypatch.setattr(
+        fmpy.fmi2.FMU2Slave, "terminate", lambda self: calls.append(1) or orig(self)
+    )
+    # a 300-character prefix passes the type check but the FMU refuses it (256 at most)
+    with pytest.raises(FmuError, match=r"set parameter prefix failed.*FMU log: .*fmi2SetString"):
+        FmuComponent("t", test_fmus["typed2"], parameters={"prefix": "x" * 300})
+    assert calls == []
