@@ -55,11 +55,17 @@ def _zip(build: Path, name: str, version: str, out: Path) -> Path:
 
 
 @pytest.fixture(scope="session")
-def test_fmus(request) -> dict[str, Path]:
+def test_fmus(request: pytest.FixtureRequest) -> dict[str, Path]:
     """``{"typed2": path, "typed3": path}`` of the built test FMUs."""
     if shutil.which("gcc") is None:
         pytest.skip("gcc not available")
-    root = Path(request.config.cache.mkdir("cosim-test-fmus")) / _key()
+    cache = getattr(request.config, "cache", None)  # None under -p no:cacheprovider
+    base = (
+        cache.mkdir("cosim-test-fmus")
+        if cache
+        else request.getfixturevalue("tmp_path_factory").mktemp("fmus")
+    )
+    root = Path(base) / _key()
     out = root / "fmus"
     if not (out / "typed3.fmu").exists():
         tmp = root.with_name(root.name + ".tmp")
