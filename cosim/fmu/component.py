@@ -289,6 +289,11 @@ class FmuComponent(Component):
         todo = []
         for k, value in params.items():
             v = self._by_name.get(k)
+            if v is not None and v.causality == "structuralParameter":
+                raise FmuError(
+                    f"FMU {label}: {k!r} is a structural parameter (it sizes arrays); pass it "
+                    "at construction instead"
+                )
             if v is None or v.causality != "parameter":
                 raise FmuError(f"FMU {label} has no parameter {k!r}")
             if v.variability != "tunable":

@@ -74,10 +74,11 @@ def controller_model(
         for s, v in zip(c.layout.specs, p0, strict=True)
     ]
     params_v += [
-        Variable(f"lower[{i}]", lim0[i], "rad", f"servo range low, {m}") for i, m in enumerate(mods)
+        Variable(f"lower[{i}]", lim0[i], "rad", f"servo range low of {m}")
+        for i, m in enumerate(mods)
     ]
     params_v += [
-        Variable(f"upper[{i}]", lim0[n + i], "rad", f"servo range high, {m}")
+        Variable(f"upper[{i}]", lim0[n + i], "rad", f"servo range high of {m}")
         for i, m in enumerate(mods)
     ]
     if rate:

@@ -77,6 +77,10 @@ def test_fmi3_structural_parameter_sizes_the_array_ports(test_fmus):
     c.u["v"][:] = [1, 2, 3, 4, 5]
     c.do_step(0.0, 0.05)
     np.testing.assert_array_equal(c.y["v_out"], [1, 3, 6, 10, 15])
+    with pytest.raises(FmuError, match="'n' is a structural parameter"):
+        c.set_parameters({"n": 3})
+    with pytest.raises(FmuError, match=r"'prefix' is fixed, not tunable"):
+        c.set_parameters({"prefix": "x"})
     c.reset()  # reset re-enters configuration mode with n = 5
     assert c.y["v_out"].shape == (5,) and c.u["v"].tolist() == [0.0] * 5
     c.do_step(0.0, 0.05)
