@@ -5,24 +5,32 @@ sqrt(3) (apex angle 120 deg). :func:`find_marker` converts the image to HSV, kee
 the green band (``cv2.inRange``), labels connected components, keeps the three largest, checks
 the triangle (the two short distances each smaller than the base and, (R), their ratio to the
 base near 1/sqrt(3)) and returns the centroid of the three discs as the position and the
-direction from the base midpoint to the apex as the heading. :class:`CameraModel` maps pixels
-to the floor: ray = K^-1 [u, v, 1], scaled to the known camera-to-floor distance.
+direction from the base midpoint to the apex as the heading.
+
+Pixel -> floor goes through a :class:`FloorProjection`: :class:`CameraModel` for the thesis's
+camera looking straight down (ray = K^-1 [u, v, 1], scaled to the known camera-to-floor
+distance) or any :class:`hardware.camera.Camera` (calibrated intrinsics and distortion, any
+pose, e.g. tilted). Given a camera, :func:`find_marker` checks the triangle on the floor
+(perspective changes its shape in the image) and :func:`floor_pose` maps the three disc centres
+to the floor before taking the centroid and the heading; :func:`locate_marker` does both.
 
 Frame sources: :class:`OpenCVCamera` (``cv2.VideoCapture``) and :class:`SyntheticCamera`, which
-renders the marker at a given floor pose through the same camera model (the stand-in for tests
-and examples).
+renders the marker at a given floor pose through the same camera (the stand-in for tests and
+examples).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Protocol
 
 import cv2
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hardware.camera import Camera, fill_polygons
 from hardware.errors import ConfigError, MarkerNotFoundError, VisionError
 
 SIDE_RATIO = 1.0 / math.sqrt(3.0)  # equal sides / base of the marker triangle
@@ -93,10 +101,40 @@ class FloorPose:
     heading_rad: float
 
 
+class FloorProjection(Protocol):
+    """Pixel <-> floor mapping of a camera (:class:`CameraModel`, :class:`hardware.camera.Camera`).
+
+    ``plane_height_m`` is the height (m) above the floor of the plane the points lie on.
+    """
+
+    def pixel_to_floor(self, uv: ArrayLike, plane_height_m: float = 0.0) -> NDArray[np.float64]:
+        """Floor point(s) (..., 2) (m) seen at pixel(s) ``uv`` (..., 2) (px)."""
+        ...
+
+    def floor_to_pixel(self, xy: ArrayLike, plane_height_m: float = 0.0) -> NDArray[np.float64]:
+        """Pixel(s) (..., 2) where floor point(s) ``xy`` (..., 2) (m) appear."""
+        ...
+
+
 def find_marker(
-    image_bgr: NDArray[np.uint8], config: MarkerConfig | None = None
+    image_bgr: NDArray[np.uint8],
+    config: MarkerConfig | None = None,
+    camera: FloorProjection | None = None,
+    plane_height_m: float = 0.0,
 ) -> MarkerDetection:
     """Find the three-disc marker in a BGR image.
+
+    Parameters
+    ----------
+    image_bgr : ndarray
+        8-bit BGR image (h, w, 3).
+    config : MarkerConfig, optional
+        Detection settings.
+    camera : FloorProjection, optional
+        If given, the triangle is checked on the floor (needed for a tilted camera, whose
+        perspective changes the triangle's shape in the image); otherwise in the image.
+    plane_height_m : float
+        Height of the marker above the floor (m), with ``camera``.
 
     Raises
     ------
@@ -123,7 +161,14 @@ def find_marker(
             f"{config.hsv_low}..{config.hsv_high}; the marker needs 3"
         )
     pts = centroids[1:][keep].astype(float)
-    apex_index, base = _check_triangle(pts, config)
+    if camera is None:
+        apex_index, _ = _check_triangle(pts, config)
+    else:
+        floor = camera.pixel_to_floor(pts, plane_height_m)
+        if not np.isfinite(floor).all():
+            where = pts.round(1).tolist()
+            raise MarkerNotFoundError(f"disc(s) at {where} px are above the camera's horizon")
+        apex_index, _ = _check_triangle(floor, config)
     apex = pts[apex_index]
     base_pts = pts[[i for i in range(3) if i != apex_index]]
     mid = base_pts.mean(axis=0)
@@ -157,7 +202,10 @@ def _check_triangle(pts: NDArray[np.float64], config: MarkerConfig) -> tuple[int
 
 @dataclass(frozen=True)
 class CameraModel:
-    """Pinhole camera looking straight down at the floor.
+    """Pinhole camera looking straight down at the floor (the thesis's set-up).
+
+    A shorthand for :meth:`hardware.camera.Camera.overhead` without distortion: floor origin
+    below the camera centre, x along u, y along v.
 
     Parameters
     ----------
@@ -182,33 +230,64 @@ class CameraModel:
                 f"{self.fy}, {self.height_m}"
             )
 
+    @cached_property
+    def camera(self) -> Camera:
+        """The same camera as a :class:`hardware.camera.Camera`."""
+        return Camera.overhead(self.fx, self.fy, self.cx, self.cy, self.height_m)
+
     @property
     def K(self) -> NDArray[np.float64]:  # noqa: N802 - the usual name of the intrinsics
         """Intrinsic matrix (px)."""
-        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+        return self.camera.intrinsics.K
 
-    def pixel_to_floor(self, uv: ArrayLike) -> NDArray[np.float64]:
-        """Floor point(s) (m) seen at pixel(s) ``uv`` (..., 2): ray = K^-1 [u, v, 1] * height."""
-        uv = np.asarray(uv, dtype=float)
-        ones = np.ones((*uv.shape[:-1], 1))
-        # ray = K^-1 [u, v, 1]; the floor is at depth height_m along the optical axis
-        rays = np.concatenate([uv, ones], axis=-1) @ np.linalg.inv(self.K).T
-        return (rays * (self.height_m / rays[..., 2:3]))[..., :2]
+    def pixel_to_floor(self, uv: ArrayLike, plane_height_m: float = 0.0) -> NDArray[np.float64]:
+        """Floor point(s) (m) seen at pixel(s) ``uv`` (..., 2): ray = K^-1 [u, v, 1] * depth."""
+        return self.camera.pixel_to_floor(uv, plane_height_m)
 
-    def floor_to_pixel(self, xy: ArrayLike) -> NDArray[np.float64]:
+    def floor_to_pixel(self, xy: ArrayLike, plane_height_m: float = 0.0) -> NDArray[np.float64]:
         """Pixel(s) (..., 2) where floor point(s) ``xy`` (m) appear."""
-        xy = np.asarray(xy, dtype=float)
-        pts = np.concatenate([xy, np.full((*xy.shape[:-1], 1), self.height_m)], axis=-1)
-        proj = pts @ self.K.T
-        return proj[..., :2] / proj[..., 2:3]
+        return self.camera.floor_to_pixel(xy, plane_height_m)
 
-    def floor_pose(self, detection: MarkerDetection) -> FloorPose:
-        """The detection's pose on the floor (m, rad)."""
-        centre = self.pixel_to_floor(detection.position_px)
-        apex = self.pixel_to_floor(detection.apex_px)
-        mid = self.pixel_to_floor(detection.base_px).mean(axis=0)
-        heading = math.atan2(apex[1] - mid[1], apex[0] - mid[0])
-        return FloorPose(float(centre[0]), float(centre[1]), heading)
+    def floor_pose(self, detection: MarkerDetection, plane_height_m: float = 0.0) -> FloorPose:
+        """The detection's pose on the floor (m, rad); see :func:`floor_pose`."""
+        return floor_pose(detection, self, plane_height_m)
+
+
+def floor_pose(
+    detection: MarkerDetection, camera: FloorProjection, plane_height_m: float = 0.0
+) -> FloorPose:
+    """Pose on the floor (m, rad) of a detected marker seen by ``camera``.
+
+    The three disc centres are mapped to the plane ``plane_height_m`` (m) above the floor;
+    position = their centroid, heading = direction base midpoint -> apex in the floor frame.
+
+    Raises
+    ------
+    MarkerNotFoundError
+        A disc centre is above the camera's horizon.
+    """
+    apex = camera.pixel_to_floor(detection.apex_px, plane_height_m)
+    base = camera.pixel_to_floor(detection.base_px, plane_height_m)
+    if not (np.isfinite(apex).all() and np.isfinite(base).all()):
+        raise MarkerNotFoundError("a marker disc is above the camera's horizon")
+    centre = (apex + base.sum(axis=0)) / 3.0
+    mid = base.mean(axis=0)
+    heading = math.atan2(apex[1] - mid[1], apex[0] - mid[0])
+    return FloorPose(float(centre[0]), float(centre[1]), heading)
+
+
+def locate_marker(
+    image_bgr: NDArray[np.uint8],
+    camera: FloorProjection,
+    config: MarkerConfig | None = None,
+    plane_height_m: float = 0.0,
+) -> FloorPose:
+    """Find the marker in ``image_bgr`` and return its pose on the floor (m, rad).
+
+    :func:`find_marker` with the triangle checked on the floor, then :func:`floor_pose`.
+    """
+    detection = find_marker(image_bgr, config, camera, plane_height_m)
+    return floor_pose(detection, camera, plane_height_m)
 
 
 def distance_travelled(start: FloorPose, end: FloorPose) -> float:
@@ -249,10 +328,13 @@ class OpenCVCamera:
 class SyntheticCamera:
     """Renders the marker at :attr:`pose` through ``camera`` (a stand-in frame source).
 
+    Each disc is a floor circle projected through the camera (perspective and distortion
+    included) and filled anti-aliased (4 x 4 supersampling); a tilted camera sees ellipses.
+
     Parameters
     ----------
-    camera : CameraModel
-        Projection used for rendering.
+    camera : FloorProjection
+        Projection used for rendering (:class:`CameraModel` or :class:`hardware.camera.Camera`).
     width, height : int
         Image size (px).
     base_m : float
@@ -265,9 +347,11 @@ class SyntheticCamera:
         Noise seed.
     pose : FloorPose
         Marker pose rendered by :meth:`read`; change it to move the robot.
+    plane_height_m : float
+        Height of the marker above the floor (m).
     """
 
-    camera: CameraModel
+    camera: FloorProjection
     width: int = 640
     height: int = 480
     base_m: float = 0.12
@@ -275,6 +359,7 @@ class SyntheticCamera:
     noise_sd: float = 6.0
     seed: int = 0
     pose: FloorPose = field(default_factory=lambda: FloorPose(0.0, 0.0, 0.0))
+    plane_height_m: float = 0.0
 
     def __post_init__(self) -> None:
         self._rng = np.random.default_rng(self.seed)
@@ -292,11 +377,10 @@ class SyntheticCamera:
         """Grey noisy floor with the three green discs (anti-aliased)."""
         floor = 110.0 + self._rng.normal(0.0, self.noise_sd, (self.height, self.width, 3))
         image = np.clip(floor, 0, 255).astype(np.uint8)
-        radius = self.disc_radius_m * self.camera.fx / self.camera.height_m
-        shift = 4  # sub-pixel centres: cv2 draws with 2**shift fixed-point coordinates
-        for uv in self.camera.floor_to_pixel(self.disc_centres_m(self.pose)):
-            centre = tuple(int(round(c * 2**shift)) for c in uv)
-            cv2.circle(
-                image, centre, int(round(radius * 2**shift)), (40, 190, 30), -1, cv2.LINE_AA, shift
-            )
-        return image
+        angles = np.linspace(0.0, 2.0 * math.pi, 64, endpoint=False)
+        circle = self.disc_radius_m * np.column_stack([np.cos(angles), np.sin(angles)])
+        discs = [
+            self.camera.floor_to_pixel(circle + centre, self.plane_height_m)
+            for centre in self.disc_centres_m(self.pose)
+        ]
+        return fill_polygons(image, discs, (40, 190, 30))
