@@ -27,19 +27,31 @@ def fill_polygons(
     """
     if not (isinstance(supersample, int) and 1 <= supersample <= 8):
         raise ConfigError(f"supersample must be an integer 1..8, got {supersample}")
+    out = image.copy()
+    polys = [np.asarray(p, dtype=float) for p in polygons_px if np.isfinite(p).all()]
+    if not polys:
+        return out
+    # work only on the pixels the polygons can touch
     h, w = image.shape[:2]
-    mask = np.zeros((h * supersample, w * supersample), np.uint8)
+    lo = np.floor(np.min([p.min(axis=0) for p in polys], axis=0)).astype(int) - 1
+    hi = np.ceil(np.max([p.max(axis=0) for p in polys], axis=0)).astype(int) + 2
+    u0, v0 = max(lo[0], 0), max(lo[1], 0)
+    u1, v1 = min(hi[0], w), min(hi[1], h)
+    if u1 <= u0 or v1 <= v0:
+        return out
+    s = supersample
+    mask = np.zeros(((v1 - v0) * s, (u1 - u0) * s), np.uint8)
     shift = 4  # cv2 takes 2**shift fixed-point vertex coordinates
-    for poly in polygons_px:
-        if not np.isfinite(poly).all():
-            continue
+    for poly in polys:
         # the centre of pixel u is at s u + (s - 1) / 2 in the supersampled image
-        fine = (np.asarray(poly) * supersample + 0.5 * (supersample - 1)) * 2**shift
+        fine = ((poly - [u0, v0]) * s + 0.5 * (s - 1)) * 2**shift
         cv2.fillPoly(mask, [np.round(fine).astype(np.int32)], 255, cv2.LINE_8, shift)
-    cover = cv2.resize(mask, (w, h), interpolation=cv2.INTER_AREA).astype(float) / 255
-    cover = cover.reshape(h, w, *([1] * (image.ndim - 2)))
-    out = image.astype(float) * (1 - cover) + np.array(colour, float) * cover
-    return np.clip(np.round(out), 0, 255).astype(np.uint8)
+    cover = cv2.resize(mask, (u1 - u0, v1 - v0), interpolation=cv2.INTER_AREA) / 255.0
+    cover = cover.reshape(*cover.shape, *([1] * (image.ndim - 2)))
+    roi = out[v0:v1, u0:u1].astype(float)
+    roi = roi * (1 - cover) + np.array(colour, float) * cover
+    out[v0:v1, u0:u1] = np.clip(np.round(roi), 0, 255).astype(np.uint8)
+    return out
 
 
 def densify(polygon: NDArray[np.float64], samples: int = EDGE_SAMPLES) -> NDArray[np.float64]:
