@@ -209,8 +209,8 @@ def estimate_floor_pose(
     VisionError
         OpenCV finds no pose.
     """
-    xy = np.asarray(floor_xy_m, dtype=float)
-    uv = np.asarray(pixels, dtype=float)
+    xy = np.ascontiguousarray(floor_xy_m, dtype=float)  # OpenCV needs contiguous rows
+    uv = np.ascontiguousarray(pixels, dtype=float)
     if xy.ndim != 2 or xy.shape[1] != 2 or uv.shape != xy.shape:
         raise ConfigError(f"floor points {xy.shape} and pixels {uv.shape} must both be (N, 2)")
     if len(xy) < 4 or not (np.isfinite(xy).all() and np.isfinite(uv).all()):
