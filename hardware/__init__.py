@@ -8,7 +8,9 @@ Modules (imported on demand, e.g. ``import hardware.board``):
 - :mod:`hardware.board`: simulated board on a thread behind a real serial channel;
 - :mod:`hardware.client`: the PC side of the link;
 - :mod:`hardware.sweeps`: servo calibration routine and its command line;
-- :mod:`hardware.vision`: overhead-camera marker tracking;
+- :mod:`hardware.vision`: camera marker tracking (position and heading on the floor);
+- :mod:`hardware.camera`: camera calibration from checkerboard images, tilted cameras, pixel <->
+  floor (``python -m hardware.camera``, ``docs/camera.md``);
 - :mod:`hardware.errors`: the exception hierarchy (exported here).
 
 See ``docs/hardware.md``. Depends on :mod:`identification` only (servo model, calibration).

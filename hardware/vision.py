@@ -1,4 +1,4 @@
-"""Overhead-camera marker tracking (thesis 5.2.1, SPEC section 6).
+"""Camera marker tracking (thesis 5.2.1, SPEC section 6).
 
 The marker is three green discs in an isosceles triangle whose equal sides are the base /
 sqrt(3) (apex angle 120 deg). :func:`find_marker` converts the image to HSV, keeps the pixels in
@@ -94,7 +94,11 @@ class MarkerDetection:
 
 @dataclass(frozen=True)
 class FloorPose:
-    """Marker pose on the floor (m, rad), in the camera's floor frame (x along u, y along v)."""
+    """Marker pose on the floor (m, rad) in the camera's floor frame.
+
+    For :class:`CameraModel`: origin below the camera, x along u, y along v; for a posed
+    :class:`hardware.camera.Camera`: the frame of the floor points or board it was posed with.
+    """
 
     x_m: float
     y_m: float

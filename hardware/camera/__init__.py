@@ -9,7 +9,8 @@
   (``cv2.calibrateCamera``) with a report (RMS and per-view reprojection error).
 - :func:`estimate_floor_pose`: the camera's pose from floor points or a checkerboard on the
   floor (``cv2.solvePnP``).
-- :func:`camera_to_dict`, :func:`save_camera`, :func:`load_camera`: the JSON camera file.
+- :func:`camera_to_dict`, :func:`save_camera`, :func:`load_camera`,
+  :func:`load_camera_document`, :func:`camera_from_dict`: the JSON camera file.
 - :func:`render_checkerboard`, :func:`render_floor_board`: synthetic images through a known
   camera.
 
@@ -26,7 +27,13 @@ from hardware.camera._calibrate import (
     estimate_floor_pose,
 )
 from hardware.camera._checkerboard import Checkerboard, CheckerboardNotFoundError, find_corners
-from hardware.camera._file import camera_from_dict, camera_to_dict, load_camera, save_camera
+from hardware.camera._file import (
+    camera_from_dict,
+    camera_to_dict,
+    load_camera,
+    load_camera_document,
+    save_camera,
+)
 from hardware.camera._model import Camera, Extrinsics, Intrinsics
 from hardware.camera._render import fill_polygons, render_checkerboard, render_floor_board
 
@@ -47,6 +54,7 @@ __all__ = [
     "fill_polygons",
     "find_corners",
     "load_camera",
+    "load_camera_document",
     "render_checkerboard",
     "render_floor_board",
     "save_camera",

@@ -17,7 +17,13 @@ from hardware.camera._cli import (
     read_image,
     read_points,
 )
-from hardware.camera._file import camera_to_dict, load_camera, save_camera
+from hardware.camera._file import (
+    camera_from_dict,
+    camera_to_dict,
+    load_camera,
+    load_camera_document,
+    save_camera,
+)
 from hardware.camera._model import Camera, Extrinsics
 from hardware.errors import ConfigError, MarkerNotFoundError
 
@@ -68,7 +74,9 @@ def calibrate(args: argparse.Namespace) -> list[str]:
 
 def pose(args: argparse.Namespace) -> list[str]:
     """``pose CAMERA (--image IMG --board CxR --square M | --points CSV | --overhead H) -o F``."""
-    intrinsics, _ = load_camera(input_file(args.camera, "camera file"))
+    camera_path = input_file(args.camera, "camera file")
+    source = load_camera_document(camera_path)
+    intrinsics, _ = camera_from_dict(source, str(camera_path))
     origin = pair(args.origin, "--origin")
     if args.image is not None:
         if args.board is None or args.square is None:
@@ -87,7 +95,7 @@ def pose(args: argparse.Namespace) -> list[str]:
     out = output_file(args.output)
     if args.overhead is not None:
         camera = Camera(intrinsics, Extrinsics((0, 0, 0), (-origin[0], -origin[1], height)))
-        save_camera(out, camera_to_dict(intrinsics, camera.extrinsics))
+        save_camera(out, _keep_calibration(camera_to_dict(intrinsics, camera.extrinsics), source))
         return [f"camera {height:g} m above the floor, looking straight down", f"wrote {out}"]
     if args.image is not None:
         image = read_image(image_path)
@@ -100,8 +108,16 @@ def pose(args: argparse.Namespace) -> list[str]:
     else:
         pixels, floor = read_points(points_path)
     estimate = estimate_floor_pose(intrinsics, floor, pixels)
-    save_camera(out, camera_to_dict(intrinsics, estimate.camera.extrinsics, pose=estimate))
+    doc = camera_to_dict(intrinsics, estimate.camera.extrinsics, pose=estimate)
+    save_camera(out, _keep_calibration(doc, source))
     return [*estimate.lines(), f"wrote {out}"]
+
+
+def _keep_calibration(doc: dict, source: dict) -> dict:
+    """``doc`` with the calibration report of the camera file it was made from."""
+    if "calibration" in source:
+        doc["calibration"] = source["calibration"]
+    return doc
 
 
 def _check_size(size: tuple[int, int] | None, image, path) -> None:

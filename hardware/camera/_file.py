@@ -75,6 +75,11 @@ def save_camera(path: str | Path, doc: dict[str, Any]) -> Path:
 
 def load_camera(path: str | Path) -> tuple[Intrinsics, Extrinsics | None]:
     """Read a camera file; every problem is a :class:`ConfigError` naming the file and field."""
+    return camera_from_dict(load_camera_document(path), str(path))
+
+
+def load_camera_document(path: str | Path) -> dict[str, Any]:
+    """The JSON document of a camera file, validated (:func:`camera_from_dict`)."""
     path = Path(path)
     if path.is_dir():
         raise ConfigError(f"{path}: is a folder, not a camera file")
@@ -92,7 +97,8 @@ def load_camera(path: str | Path) -> tuple[Intrinsics, Extrinsics | None]:
         raise ConfigError(f"{path}: not JSON ({exc.msg}, line {exc.lineno})") from None
     except ValueError as exc:
         raise ConfigError(f"{path}: {exc}") from None
-    return camera_from_dict(doc, str(path))
+    camera_from_dict(doc, str(path))
+    return doc
 
 
 def _no_constant(name: str) -> float:

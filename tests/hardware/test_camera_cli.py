@@ -53,6 +53,7 @@ def test_the_chain_recovers_the_known_camera_and_marker(demo):
     assert cam["pose"]["centre_m"] == pytest.approx([0.2, -0.575, -1.0], abs=5e-3)
     calibrated = json.loads((root / "cam.json").read_text())
     assert calibrated["extrinsics"] is None and len(calibrated["calibration"]["views"]) == 8
+    assert cam["calibration"] == calibrated["calibration"]  # the report travels with the camera
     assert "rms reprojection error:" in cal_out and "demo/view08.png" in cal_out
     assert "tilt 35.0" in pose_out or "tilt 34.9" in pose_out
     located = run("locate", "posed.json", "demo/marker.png", cwd=root)
