@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 import cv2
@@ -49,10 +50,10 @@ class Checkerboard:
     @classmethod
     def parse(cls, pattern: str, square_m: float) -> Checkerboard:
         """From ``"COLUMNSxROWS"`` inner corners (e.g. ``"9x6"``) and the square side (m)."""
-        parts = pattern.lower().split("x")
-        if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+        match = re.fullmatch(r"\s*([0-9]{1,4})\s*[xX]\s*([0-9]{1,4})\s*", pattern)
+        if match is None:
             raise ConfigError(f"board {pattern!r} must be COLUMNSxROWS inner corners, e.g. 9x6")
-        return cls(int(parts[0]), int(parts[1]), square_m)
+        return cls(int(match[1]), int(match[2]), square_m)
 
     @property
     def pattern_size(self) -> tuple[int, int]:

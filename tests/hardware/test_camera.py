@@ -11,6 +11,8 @@ import math
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hardware.camera import (
     Camera,
@@ -20,6 +22,7 @@ from hardware.camera import (
     Intrinsics,
     board_floor_points,
     calibrate_intrinsics,
+    camera_from_dict,
     camera_to_dict,
     estimate_floor_pose,
     find_corners,
@@ -149,7 +152,7 @@ def test_board_geometry_and_parsing():
     )
     assert len(board.squares()) == 35  # half of the 10 x 7 squares, rounded up
     assert not Checkerboard(8, 6, 0.03).oriented and not Checkerboard(7, 7, 0.03).oriented
-    for bad in ("9", "9x", "axb", "9x6x2", "1x6"):
+    for bad in ("9", "9x", "axb", "9x6x2", "1x6", "²x6", "٩x6", "9x-6", "99999x6"):
         with pytest.raises(ConfigError, match="9x6|inner corners"):
             Checkerboard.parse(bad, 0.03)
     with pytest.raises(ConfigError, match="square_m"):
@@ -345,3 +348,37 @@ def test_camera_file_not_found_or_a_folder(tmp_path):
         load_camera(tmp_path / "missing.json")
     with pytest.raises(ConfigError, match="is a folder"):
         load_camera(tmp_path)
+
+
+finite = st.floats(-1e3, 1e3, allow_nan=False)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    f=st.tuples(st.floats(1.0, 1e4), st.floats(1.0, 1e4)),
+    c=st.tuples(finite, finite),
+    dist=st.sampled_from([0, 4, 5, 8, 12, 14]).flatmap(
+        lambda n: st.lists(st.floats(-2, 2, allow_nan=False), min_size=n, max_size=n)
+    ),
+    rvec=st.tuples(*[st.floats(-3, 3)] * 3),
+    t=st.tuples(finite, finite, st.floats(0.1, 10.0)),
+)
+def test_camera_document_round_trips_through_json(f, c, dist, rvec, t):
+    intrinsics = Intrinsics(*f, *c, tuple(dist), (640, 480))
+    extrinsics = Extrinsics(rvec, t)
+    doc = json.loads(json.dumps(camera_to_dict(intrinsics, extrinsics)))
+    assert camera_from_dict(doc) == (intrinsics, extrinsics)
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    text=st.text(max_size=12)
+    | st.from_regex(r"\s*[0-9]{1,3}\s*[xX]\s*[0-9]{1,3}\s*", fullmatch=True)
+)
+def test_board_parser_accepts_only_columns_x_rows(text):
+    try:
+        board = Checkerboard.parse(text, 0.03)
+    except ConfigError:
+        return
+    columns, rows = "".join(text.split()).lower().split("x")
+    assert (board.columns, board.rows) == (int(columns), int(rows))

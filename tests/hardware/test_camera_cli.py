@@ -224,3 +224,17 @@ def test_bad_input_is_one_line_exit_2_and_no_output(demo, tmp_path, args, messag
     assert message in lines[0]
     assert done.stdout == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written, no temp file
+
+
+def test_skip_undetected_lists_the_images_left_out(demo, tmp_path):
+    import cv2
+    import numpy as np
+
+    root, _, _ = demo
+    cv2.imwrite(str(tmp_path / "blank.png"), np.full((480, 640, 3), 120, np.uint8))
+    views = [root / "demo" / f"view0{k}.png" for k in (1, 2, 3)]
+    args = ["calibrate", *views, "blank.png", "--board", "9x6", "--square", "0.03"]
+    done = run(*args, "--skip-undetected", "-o", "c.json", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0] == "skipped (no board found): blank.png"
+    assert len(json.loads((tmp_path / "c.json").read_text())["calibration"]["views"]) == 3
