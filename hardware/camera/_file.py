@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -67,10 +68,18 @@ def camera_to_dict(
     return doc
 
 
+FILE_MODE = 0o644  # the mode of every output file of the project (issue 12)
+
+
 def save_camera(path: str | Path, doc: dict[str, Any]) -> Path:
-    """Write a camera document atomically (the one place a camera file is written)."""
+    """Write a camera document atomically, mode 0644 (the one place a camera file is written)."""
     text = json.dumps(doc, indent=2, allow_nan=False) + "\n"
-    return write_atomic(path, lambda stream: stream.write(text))
+
+    def write(stream) -> None:
+        os.fchmod(stream.fileno(), FILE_MODE)  # the temporary file is 0600; fix it before rename
+        stream.write(text)
+
+    return write_atomic(path, write)
 
 
 def load_camera(path: str | Path) -> tuple[Intrinsics, Extrinsics | None]:

@@ -296,6 +296,7 @@ def test_camera_file_round_trip(tmp_path, calibration):
     assert doc["format"] == "loco-cosim camera" and doc["version"] == 1
     assert len(doc["calibration"]["views"]) == 8
     assert [p.name for p in tmp_path.iterdir()] == ["camera.json"]  # no temporary file left
+    assert path.stat().st_mode & 0o777 == 0o644
     save_camera(path, camera_to_dict(result.intrinsics))
     assert load_camera(path)[1] is None
 
