@@ -69,11 +69,15 @@ def build_parser() -> argparse.ArgumentParser:
     how = pose.add_mutually_exclusive_group(required=True)
     how.add_argument("--image", help="image of a checkerboard lying on the floor")
     how.add_argument("--points", help="CSV of floor points: u_px,v_px,x_m,y_m")
-    how.add_argument("--overhead", metavar="HEIGHT_M", help="camera looking straight down")
+    how.add_argument(
+        "--overhead", metavar="HEIGHT_M",
+        help="camera HEIGHT_M (m) above the floor, looking straight down (x along u, y along v)",
+    )  # fmt: skip
     _board_options(pose, required=False)
     pose.add_argument(
         "--origin", default="0,0", metavar="X,Y",
-        help="floor position (m) of the board's origin corner (default 0,0)",
+        help="floor position (m) of the board's origin corner, or with --overhead of the point "
+        "below the camera (default 0,0)",
     )  # fmt: skip
     pose.add_argument("-o", "--output", required=True, help="posed camera file to write (JSON)")
     loc = sub.add_parser("locate", help="marker position and heading on the floor")
