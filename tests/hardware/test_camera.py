@@ -383,3 +383,15 @@ def test_board_parser_accepts_only_columns_x_rows(text):
         return
     columns, rows = "".join(text.split()).lower().split("x")
     assert (board.columns, board.rows) == (int(columns), int(rows))
+
+
+def test_corner_order_is_repaired_when_mirrored_or_turned():
+    """OpenCV's order may start at another corner; _orient maps every variant to the board's."""
+    from hardware.camera._checkerboard import _orient
+
+    board = CALIBRATION_BOARD
+    image = render_checkerboard(TRUE, calibration_views(1)[0], board)
+    gray = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+    grid = find_corners(image, board).reshape(board.rows, board.columns, 2)
+    for variant in (grid[:, ::-1], grid[::-1, ::-1], grid[::-1, :], grid):
+        np.testing.assert_array_equal(_orient(variant.copy(), gray, board), grid)
