@@ -9,7 +9,9 @@ Modules (imported on demand, e.g. ``import hardware.board``):
   line ``python -m hardware.board`` is :mod:`hardware.board.cli`;
 - :mod:`hardware.client`: the PC side of the link;
 - :mod:`hardware.sweeps`: servo calibration routine and its command line;
-- :mod:`hardware.vision`: overhead-camera marker tracking;
+- :mod:`hardware.vision`: camera marker tracking (position and heading on the floor);
+- :mod:`hardware.camera`: camera calibration from checkerboard images, tilted cameras, pixel <->
+  floor (``python -m hardware.camera``, ``docs/camera.md``);
 - :mod:`hardware.errors`: the exception hierarchy (exported here).
 
 See ``docs/hardware.md``. Depends on :mod:`identification` (servo model, calibration) and
