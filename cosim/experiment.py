@@ -8,13 +8,14 @@ files: build (robot, controller components, links, plant) -> simulate -> summari
 from __future__ import annotations
 
 import math
-import os
 import time
 from dataclasses import asdict, dataclass, field
 from datetime import datetime
 from pathlib import Path
 
 import numpy as np
+
+import loco_io
 
 from .adapters import RobotPlant, distributed_cpg
 from .adapters.controller import ControllerComponent
@@ -289,52 +290,19 @@ def preflight(cfg: RunConfig) -> None:
             f"message would arrive; shorten the delay or lengthen --duration"
         )
     if cfg.outputs.write and cfg.outputs.folder is not None:
-        check_output_folder(Path(cfg.outputs.folder))
-
-
-def check_output_folder(folder: Path, what: str = "--out") -> None:
-    """Refuse an output folder that cannot be created or written, naming why."""
-    folder = Path(folder)
-    if folder.exists() and not folder.is_dir():
-        raise ScenarioError(f"{what} {str(folder)!r} is an existing file, not a folder")
-    probe = folder
-    while not probe.exists():
-        probe = probe.parent
-    if not probe.is_dir():
-        raise ScenarioError(f"{what} {str(folder)!r}: {str(probe)!r} is a file, not a folder")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise ScenarioError(f"{what} {str(folder)!r}: {str(probe)!r} is not writable")
-
-
-#: Share of the available memory that the recorded signals of one run may take.
-MEMORY_SHARE = 0.5
+        try:
+            loco_io.check_output_folder(cfg.outputs.folder, "--out")
+        except loco_io.OutputPathError as e:
+            raise ScenarioError(str(e)) from e
 
 
 def check_memory(cfg: RunConfig, m: Master) -> None:
     """Refuse a run whose recorded signals would not fit in memory, with the figure."""
-    need = m.recording_bytes(cfg.duration)
-    avail = _available_memory()
-    if avail is not None and need > MEMORY_SHARE * avail:
+    try:
+        loco_io.check_memory(m.recording_bytes(cfg.duration), f"duration {cfg.duration:g} s")
+    except loco_io.ResourceLimitError as e:
         m.close()
-        raise ScenarioError(
-            f"duration {cfg.duration:g} s would record {need / 2**30:.3g} GiB of signals, more "
-            f"than {MEMORY_SHARE:.0%} of the {avail / 2**30:.3g} GiB of memory available; "
-            f"shorten --duration"
-        )
-
-
-def _available_memory() -> int | None:
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    try:
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):
-        return None
+        raise ScenarioError(str(e)) from e
 
 
 def _out_folder(cfg: RunConfig) -> Path:
@@ -345,7 +313,7 @@ def _out_folder(cfg: RunConfig) -> Path:
         runs.mkdir(exist_ok=True)
         ignore = runs / ".gitignore"
         if not ignore.exists():  # keep default run folders out of version control
-            ignore.write_text("# written by cosim.run: run outputs are not versioned\n*\n")
+            loco_io.write_text(ignore, "# written by cosim.run: run outputs are not versioned\n*\n")
         folder = runs / datetime.now().strftime("%Y%m%d-%H%M%S-%f")
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -353,6 +321,7 @@ def _out_folder(cfg: RunConfig) -> Path:
         raise ScenarioError(
             f"--out {str(folder)!r}: cannot create the folder ({e.strerror or e})"
         ) from e
+    loco_io.clean_stale_temporaries(folder)
     return folder
 
 

@@ -143,12 +143,14 @@ def _run(a: argparse.Namespace) -> int:
         import matplotlib
 
         matplotlib.use("Agg")
+        import loco_io
+
         from .analysis import plot_cpg_run
 
         fig = plot_cpg_run(
             net, tr.t, tr.y, title=f"{a.graph}, N = {net.n}, {a.start} start, seed {a.seed}",
             pairs=pairs, desired=desired,
         )
-        fig.savefig(a.plot, dpi=120)
+        loco_io.save_figure(fig, a.plot, dpi=120)
         print(f"wrote {a.plot}")
     return 0

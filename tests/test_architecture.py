@@ -7,14 +7,14 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("loco_io", "oscillators", "multibody", "cosim", "identification", "hardware")
-# loco_io is the foundation every package may use; it imports none of them
+FOUNDATION = {"loco_io"}  # imports no project package; every package may import it
 ALLOWED = {
     "loco_io": set(),
-    "oscillators": {"loco_io"},
-    "multibody": {"loco_io"},
-    "identification": {"loco_io"},
-    "hardware": {"identification", "loco_io"},
-    "cosim": {"oscillators", "multibody", "identification", "hardware", "loco_io"},
+    "oscillators": FOUNDATION,
+    "multibody": FOUNDATION,
+    "identification": FOUNDATION,
+    "hardware": FOUNDATION | {"identification"},
+    "cosim": FOUNDATION | {"oscillators", "multibody", "identification", "hardware"},
 }
 
 

@@ -43,13 +43,13 @@ CASES = [
     (["--params", "neg_gain.toml"], "a_r must be > 0"),
     (["--params", "text_gait.toml"], "amplitude[1] must be a number, got 'x'"),
     # class: input files that are not UTF-8 text, or not files
-    (["--params", "latin1.toml"], "is not UTF-8 text"),
-    (["--params", "binary.toml"], "is not UTF-8 text"),
+    (["--params", "latin1.toml"], "not UTF-8 (byte"),
+    (["--params", "binary.toml"], "not UTF-8 (byte"),
     (["--params", "a_folder.toml"], "is a folder"),
     # class: numeric options that make no sense
     (["--seed", "-1"], "seed must be an integer >= 0, got -1"),
     (["--cof", "nan"], "cof must be a finite number >= 0"),
-    (["--duration", "1e9s"], "GiB of signals"),
+    (["--duration", "1e9s"], "TiB of memory"),
     # class: durations
     (["--delay", "-5ms"], "cannot be negative, got '-5ms'"),
     (["--delay", "1e-400s"], "too small to represent"),
