@@ -10,6 +10,7 @@ __all__ = [
     "FmuError",
     "GraphValidationError",
     "LinkSettingsError",
+    "RegistryError",
     "ScenarioError",
     "StateNotSupportedError",
 ]
@@ -57,3 +58,7 @@ class ScenarioError(CosimError, ValueError):
 
 class EvolutionError(CosimError, ValueError):
     """Bad evolution settings or gene space, or a checkpoint that does not match the run."""
+
+
+class RegistryError(CosimError, ValueError):
+    """An unknown or duplicate name in a registry (the message lists the valid names)."""

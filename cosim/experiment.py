@@ -13,18 +13,16 @@ from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
 
-import numpy as np
 
-from .adapters import RobotPlant, distributed_cpg
-from .adapters.controller import ControllerComponent
-from .errors import ScenarioError
+from .adapters import RobotPlant
+from .controllers import CONTROLLERS, ControllerContext
+from .errors import RegistryError, ScenarioError
 from .gait import Gait, default_gait
 from .links import LinkSettings
 from .master import Master
+from .metrics import Distance, Falls, Heading
 
 __all__ = ["CONTROLLERS", "Outputs", "RunConfig", "Timing", "build_master", "run_experiment"]
-
-CONTROLLERS = ("cpg", "sinusoidal", "fourier", "inverse", "neural")
 
 
 @dataclass(frozen=True)
@@ -69,8 +67,10 @@ class RunConfig:
     link
         Settings of every link between module controllers.
     controller
-        ``"cpg"`` (distributed, one oscillator per module, coupled over links) or one of the
-        uncoupled/centralised controllers of :mod:`oscillators.controllers`.
+        A name of :data:`cosim.controllers.CONTROLLERS`: ``"cpg"`` (distributed, one
+        oscillator per module, coupled over links) or the ``kind`` of a centralised controller
+        of :mod:`oscillators.controllers` (``sinusoidal``, ``ffc``, ``tfc``, ``invsin``,
+        ``neural``); the old names ``inverse`` and ``fourier`` are deprecated aliases.
     gait
         CPG gait (``None``: the morphology's default); also maps onto the sinusoidal
         controller (A = R, O = X, phi = psi).
@@ -96,8 +96,10 @@ class RunConfig:
     outputs: Outputs = field(default_factory=Outputs)
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLERS:
-            raise ScenarioError(f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
+        try:  # a deprecated alias ("inverse") becomes its name ("invsin")
+            object.__setattr__(self, "controller", CONTROLLERS.canonical(self.controller))
+        except RegistryError as e:
+            raise ScenarioError(str(e)) from None
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise ScenarioError(f"duration must be > 0 s, got {self.duration!r}")
 
@@ -108,28 +110,13 @@ class RunConfig:
         return d
 
 
-def _controller(cfg: RunConfig, names: tuple[str, ...], gait: Gait):
-    from oscillators import controllers as oc
-
-    if cfg.controller == "sinusoidal":
-        c = oc.SinusoidalController(names)
-        params = {"f": gait.frequency}
-        for k, m in enumerate(names):
-            params[f"A[{m}]"] = min(gait.amplitude[k], math.pi / 2)
-            params[f"O[{m}]"] = gait.offset[k]
-            # cos(w t + psi) = sin(w t + psi + pi/2)
-            params[f"phi[{m}]"] = (gait.phase[k] + math.pi / 2) % (2 * math.pi)
-        return c, params
-    cls = {
-        "fourier": oc.FourierController,
-        "inverse": oc.InverseSinusoidalController,
-        "neural": oc.NeuralOscillatorController,
-    }[cfg.controller]
-    return cls(names), None
-
-
 def build_master(cfg: RunConfig):
-    """Master with the controller(s), links and the Exudyn plant; returns ``(master, info)``."""
+    """Master with the controller(s), links, the Exudyn plant and the run's metrics.
+
+    The controller comes from :data:`cosim.controllers.CONTROLLERS`; the metrics
+    ``distance``, ``heading`` and ``falls`` (and what the controller adds, e.g. the CPG's
+    ``phase_lag``) are observed by the master. Returns ``(master, info)``.
+    """
     from multibody import SimSettings, load_morphology
 
     morph = load_morphology(cfg.morphology)
@@ -145,44 +132,22 @@ def build_master(cfg: RunConfig):
         "modules": list(names),
         "edges": [list(e) for e in edges],
     }
-    if cfg.controller == "cpg":
-        net, p = gait.network(nodes, edges)
-        x0 = net.initial_state(phi=0.0, r=0.0, x=0.0)
-        cpg = distributed_cpg(net, p, x0, link=cfg.link, step=t.control_step)
-        cpg.add_to(m)
-        cpg.drive(m, "plant.q_ref")
-        m.record(*[f"{n}.pr" for n in names], *[f"{n}.theta" for n in names])
-        psi = dict(zip(nodes, gait.phase, strict=True))
-        info["pairs"] = [(nodes.index(i), nodes.index(j)) for i, j in edges]
-        info["desired_lags"] = [psi[j] - psi[i] for i, j in edges]
-    else:
-        c, params = _controller(cfg, names, gait)
-        m.add(ControllerComponent("controller", c, params, t.control_step))
-        m.connect("controller.u", "plant.q_ref")
-        m.connect("plant.q", "controller.measured")
-        m.record("controller.u")
+    ctx = ControllerContext(
+        master=m,
+        names=tuple(names),
+        nodes=tuple(nodes),
+        edges=tuple(tuple(e) for e in edges),
+        gait=gait,
+        link=cfg.link,
+        control_step=t.control_step,
+    )
+    info.update(CONTROLLERS.make(cfg.controller, ctx) or {})
     m.record("plant.q", "plant.position", "plant.heading", "plant.upright")
+    m.add_metric("distance", Distance("plant.position"))
+    m.add_metric("heading", Heading("plant.heading"))
+    m.add_metric("falls", Falls("plant.upright"))
     info["gait"] = gait.as_dict()
     return m, info
-
-
-def _phase_errors(res, info: dict) -> dict:
-    from oscillators.analysis import phase_differences, phases_from_states
-
-    names = info["modules"]
-    t = res[f"{names[0]}.pr"][0]
-    phi = np.column_stack([res[f"{n}.pr"][1][:, 0] for n in names])
-    lock = phase_differences(phases_from_states(t, phi), info["pairs"], info["desired_lags"])
-    sel = (t >= lock.window[0]) & (t <= lock.window[1])
-    dev = np.abs(np.angle(np.exp(1j * (lock.differences[sel] - np.asarray(info["desired_lags"])))))
-    return {
-        "pairs": [[names[i], names[j]] for i, j in info["pairs"]],
-        "window_s": list(lock.window),
-        "mean_abs_error_rad": float(dev.mean()),
-        "max_abs_error_rad": float(dev.max()),
-        "per_pair_mean_error_rad": np.abs(lock.error).tolist(),
-        "per_pair_sd_rad": lock.circular_sd.tolist(),
-    }
 
 
 def _link_totals(links: dict) -> dict:
@@ -194,23 +159,30 @@ def _link_totals(links: dict) -> dict:
     return tot
 
 
-def summarise(res, info: dict, cfg: RunConfig, wall: float) -> dict:
-    """Distance (m), speed (cm/s), phase-lag errors (rad), link statistics, timing."""
-    t, pos = res["plant.position"]
-    d = pos[-1, :2] - pos[0, :2]
-    dist = float(np.hypot(*d))
+def summarise(master: Master, res, info: dict, cfg: RunConfig, wall: float) -> dict:
+    """Distance (m), speed (cm/s), phase-lag errors (rad), link statistics, timing.
+
+    The figures are the values of the master's metrics (:mod:`cosim.metrics`).
+    """
+    values = master.metric_values()
+    dist = values["distance"]
+    falls = master.metric("falls")
     out = {
         "distance_m": dist,
         "speed_cm_s": 100 * dist / cfg.duration,
-        "final_position_m": pos[-1].tolist(),
-        "upright_at_end": bool(res["plant.upright"][1][-1, 0] > 0.5),
+        "final_position_m": master.metric("distance").p1.tolist(),
+        "final_heading_rad": values["heading"],
+        "upright_at_end": falls.upright,
+        "falls": values["falls"],
         "wall_time_s": wall,
         "real_time_factor": cfg.duration / wall if wall > 0 else math.inf,
         "links": _link_totals(res.links),
         "links_per_edge": {k: v for k, v in res.links.items() if k.split("->")[0].endswith(".pr")},
     }
-    if cfg.controller == "cpg":
-        out["phase_lag"] = _phase_errors(res, info)
+    if "phase_lag" in values:
+        names = info["modules"]
+        pairs = {"pairs": [[names[i], names[j]] for i, j in info["pairs"]]}
+        out["phase_lag"] = pairs | values["phase_lag"]
     return out
 
 
@@ -254,7 +226,7 @@ def run_experiment(cfg: RunConfig, progress: bool | None = None) -> dict:
     summary = {
         "settings": cfg.as_dict(),
         "info": info,
-        "results": summarise(res, info, cfg, wall),
+        "results": summarise(m, res, info, cfg, wall),
         "files": {},
     }
     plant_sim = getattr(m.components.get("plant"), "sim", None)

@@ -26,11 +26,41 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .durations import parse_duration, to_ticks
-from .errors import LinkSettingsError
+from .errors import LinkSettingsError, RegistryError
+from .registry import Registry
 
 __all__ = ["POLICIES", "GilbertElliott", "Link", "LinkSettings", "LinkStats"]
 
-POLICIES = ("zero", "hold", "extrapolate")
+#: Between-message policies by name: ``policy(link, tick, out)`` writes what the receiver
+#: sees at ``tick`` into ``out`` once a message has arrived (``link.last``, ``link.prev`` and
+#: their send ticks ``link.last_send``, ``link.prev_send``; ``link.fresh``: the last message
+#: has not been presented yet). Before the first message the receiver sees zeros.
+POLICIES: Registry[None] = Registry("link policy")
+
+
+def _zero(link: Link, tick: int, out: np.ndarray) -> None:
+    if link.fresh:
+        out[:] = link.last
+    else:
+        out[:] = 0.0
+
+
+def _hold(link: Link, tick: int, out: np.ndarray) -> None:
+    out[:] = link.last
+
+
+def _extrapolate(link: Link, tick: int, out: np.ndarray) -> None:
+    if link.prev_send < 0:
+        out[:] = link.last
+    else:
+        # v(t) = v_last + (v_last - v_prev) (t - t_last) / (t_last - t_prev)
+        frac = (tick - link.last_send) / (link.last_send - link.prev_send)
+        out[:] = link.last + (link.last - link.prev) * frac
+
+
+POLICIES.register("zero", _zero)
+POLICIES.register("hold", _hold)
+POLICIES.register("extrapolate", _extrapolate)
 
 
 @dataclass(frozen=True)
@@ -61,7 +91,10 @@ class GilbertElliott:
 
 @dataclass(frozen=True)
 class LinkSettings:
-    """How one link communicates (all times in seconds or duration strings like ``"50ms"``).
+    """How one link communicates (times in seconds).
+
+    Durations are stored as seconds (float): a duration string such as ``"50ms"`` is parsed
+    once, here, where the settings are made (the CLI and scenario files parse before).
 
     Parameters
     ----------
@@ -79,43 +112,53 @@ class LinkSettings:
         Scheduled connection losses ``((start, end), ...)`` (s): messages sent in
         ``[start, end)`` are lost.
     policy
-        ``"zero"``, ``"hold"`` or ``"extrapolate"`` (see the module docstring).
+        A name of :data:`POLICIES`: ``"zero"``, ``"hold"`` or ``"extrapolate"`` (see the
+        module docstring).
     seed
         Seed of this link's generator; ``None`` derives one from the master seed and the
         link's index, so runs are reproducible bit for bit.
     """
 
-    period: float | str | None = None
-    delay: float | str = 0.0
-    jitter: float | str = 0.0
+    period: float | None = None
+    delay: float = 0.0
+    jitter: float = 0.0
     loss: float = 0.0
     burst: GilbertElliott | None = None
-    outages: tuple[tuple[float | str, float | str], ...] = ()
+    outages: tuple[tuple[float, float], ...] = ()
     policy: str = "hold"
     seed: int | None = None
 
     def __post_init__(self) -> None:
         if self.policy not in POLICIES:
-            raise LinkSettingsError(f"link policy must be one of {POLICIES}, got {self.policy!r}")
+            raise LinkSettingsError(
+                f"link policy must be one of {POLICIES.names()}, got {self.policy!r}"
+            )
         if not 0.0 <= float(self.loss) <= 1.0:
             raise LinkSettingsError(f"link loss must be a probability in [0, 1], got {self.loss!r}")
-        if self.period is not None and parse_duration(self.period, "link period") <= 0:
-            raise LinkSettingsError(f"link period must be > 0 s or None, got {self.period!r}")
-        parse_duration(self.delay, "link delay")
-        parse_duration(self.jitter, "link jitter")
+        put = object.__setattr__  # frozen: store the parsed seconds once
+        if self.period is not None:
+            put(self, "period", parse_duration(self.period, "link period"))
+            if self.period <= 0:
+                raise LinkSettingsError(f"link period must be > 0 s or None, got {self.period!r}")
+        put(self, "delay", parse_duration(self.delay, "link delay"))
+        put(self, "jitter", parse_duration(self.jitter, "link jitter"))
+        outages = []
         for o in self.outages:
-            if len(o) != 2 or parse_duration(o[1], "outage end") < parse_duration(
-                o[0], "outage start"
-            ):
+            if len(o) != 2:
                 raise LinkSettingsError(f"an outage must be (start, end) with end >= start: {o!r}")
+            a, b = parse_duration(o[0], "outage start"), parse_duration(o[1], "outage end")
+            if b < a:
+                raise LinkSettingsError(f"an outage must be (start, end) with end >= start: {o!r}")
+            outages.append((a, b))
+        put(self, "outages", tuple(outages))
 
     @property
     def is_direct(self) -> bool:
         """No period, delay, jitter, loss or outage, policy hold: a plain connection."""
         return (
             self.period is None
-            and parse_duration(self.delay) == 0
-            and parse_duration(self.jitter) == 0
+            and self.delay == 0
+            and self.jitter == 0
             and self.loss == 0
             and self.burst is None
             and not self.outages
@@ -170,18 +213,19 @@ class Link:
     def __post_init__(self) -> None:
         s = self.settings
         t = self.tick
-        self.period = None if s.period is None else to_ticks(parse_duration(s.period), t, "period")
+        self.period = None if s.period is None else to_ticks(s.period, t, "period")
         if self.period == 0:
             raise LinkSettingsError(f"link {self.src} -> {self.dst}: period rounds to 0 ticks")
-        self.delay = to_ticks(parse_duration(s.delay), t, f"link {self.src}->{self.dst} delay")
-        self.jitter = to_ticks(parse_duration(s.jitter), t, f"link {self.src}->{self.dst} jitter")
-        self.outages = [
-            (to_ticks(parse_duration(a), t, "outage"), to_ticks(parse_duration(b), t, "outage"))
-            for a, b in s.outages
-        ]
+        self.delay = to_ticks(s.delay, t, f"link {self.src}->{self.dst} delay")
+        self.jitter = to_ticks(s.jitter, t, f"link {self.src}->{self.dst} jitter")
+        self.outages = [(to_ticks(a, t, "outage"), to_ticks(b, t, "outage")) for a, b in s.outages]
         self.direct = s.is_direct
         self.lossless = not self.outages and not s.loss and s.burst is None
         self.policy = s.policy
+        try:
+            self._present = POLICIES.entry_point(s.policy)
+        except RegistryError as e:
+            raise LinkSettingsError(f"link {self.src} -> {self.dst}: {e}") from None
         self.reset()
 
     def reset(self) -> None:
@@ -190,11 +234,11 @@ class Link:
         self._queue: list[tuple[int, int, int, np.ndarray]] = []
         self._seq = 0
         self._bad = False
-        self._last = np.zeros(self.size)
-        self._prev = np.zeros(self.size)
-        self._last_send = -1
-        self._prev_send = -1
-        self._fresh = False
+        self.last = np.zeros(self.size)
+        self.prev = np.zeros(self.size)
+        self.last_send = -1
+        self.prev_send = -1
+        self.fresh = False
 
     def next_sample(self, tick: int) -> int | None:
         """First communication instant >= ``tick`` (``None``: at every master event)."""
@@ -209,8 +253,8 @@ class Link:
         st = self.stats
         st.sent += 1
         if self.direct:
-            self._last[:] = value
-            self._last_send = tick
+            self.last[:] = value
+            self.last_send = tick
             st.delivered += 1
             return
         if not self.lossless:
@@ -250,34 +294,23 @@ class Link:
     def read(self, tick: int, out: np.ndarray) -> None:
         """Write the value the receiver sees at ``tick`` into ``out`` (by the policy)."""
         if self.direct:
-            out[:] = self._last
+            out[:] = self.last
             return
         q = self._queue
         while q and q[0][0] <= tick:
             arrival, send, _, value = heapq.heappop(q)
-            if send <= self._last_send:
+            if send <= self.last_send:
                 self.stats.stale += 1
                 continue
-            self._prev, self._prev_send = self._last, self._last_send
-            self._last, self._last_send = value, send
-            self._fresh = True
+            self.prev, self.prev_send = self.last, self.last_send
+            self.last, self.last_send = value, send
+            self.fresh = True
             self.stats.delivered += 1
             self.stats.latency_ticks += arrival - send
             if self.trace is not None:
                 self.trace(("recv", tick, self.src, self.dst, send))
-        policy = self.policy
-        if policy == "hold" or self._last_send < 0:
-            out[:] = self._last
-        elif policy == "zero":
-            if self._fresh:
-                out[:] = self._last
-            else:
-                out[:] = 0.0
+        if self.last_send < 0:  # nothing arrived yet: zeros
+            out[:] = self.last
         else:
-            if self._prev_send < 0:
-                out[:] = self._last
-            else:
-                # v(t) = v_last + (v_last - v_prev) (t - t_last) / (t_last - t_prev)
-                frac = (tick - self._last_send) / (self._last_send - self._prev_send)
-                out[:] = self._last + (self._last - self._prev) * frac
-        self._fresh = False
+            self._present(self, tick, out)
+        self.fresh = False

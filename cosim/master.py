@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import time as _time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -28,6 +29,9 @@ from .errors import DurationError, GraphValidationError
 from .links import Link, LinkSettings
 from .ports import split_address
 from .result import CosimResult
+
+if TYPE_CHECKING:
+    from .metrics import Metric
 
 __all__ = ["Connection", "Master"]
 
@@ -74,6 +78,7 @@ class Master:
         self._duplicates: list[str] = []
         self.connections: list[Connection] = []
         self.recorded: list[str] = []
+        self.metrics: dict[str, Metric] = {}
         self._ready = False
 
     # ------------------------------------------------------------------ building
@@ -98,6 +103,41 @@ class Master:
         self.recorded.extend(addresses)
         self._ready = False
         return self
+
+    def add_metric(self, name: str, metric: Metric) -> Master:
+        """Observe ``metric`` at time 0 and after every event in which its components step.
+
+        Parameters
+        ----------
+        name
+            Key of the metric (:meth:`metric`, :meth:`metric_values`).
+        metric
+            A :class:`cosim.metrics.Metric`; its ``addresses`` are checked by :meth:`validate`.
+        """
+        if name in self.metrics:
+            raise GraphValidationError([f"metric name {name!r} used more than once"])
+        self.metrics[name] = metric
+        self._ready = False
+        return self
+
+    def metric(self, name: str) -> Metric:
+        """The metric added as ``name``."""
+        try:
+            return self.metrics[name]
+        except KeyError:
+            raise KeyError(f"no metric {name!r} (metrics: {sorted(self.metrics)})") from None
+
+    def metric_values(self) -> dict[str, Any]:
+        """``{name: metric.value()}`` of every metric."""
+        return {k: m.value() for k, m in self.metrics.items()}
+
+    def restart_metric(self, name: str) -> None:
+        """Reset metric ``name`` and observe the current outputs as its new start."""
+        if not self._ready:
+            self.initialize()
+        metric = self.metric(name)
+        metric.reset()
+        self._observe(self.now * self.tick, metric)
 
     # ------------------------------------------------------------------ validation
     def validate(self) -> None:
@@ -141,6 +181,9 @@ class Master:
                         )
         for addr in self.recorded:
             self._port(addr, "output", f"record({addr!r})", problems)
+        for name, metric in self.metrics.items():
+            for addr in metric.addresses:
+                self._port(addr, "output", f"metric {name!r}", problems)
         loop = self._order()[1]
         if loop:
             problems.append(
@@ -179,7 +222,7 @@ class Master:
         for con in self.connections:
             try:
                 s, d = split_address(con.src)[0], split_address(con.dst)[0]
-                delay = parse_duration(con.settings.delay)
+                delay = con.settings.delay
             except ValueError:
                 continue
             if s not in succ or d not in succ:
@@ -242,6 +285,10 @@ class Master:
             cn, pn = split_address(a)
             self._rec_by_comp.setdefault(cn, []).append((a, self.components[cn].y[pn]))
             self._rec[a].append((0.0, self.components[cn].y[pn].copy()))
+        self._metric_src: dict[str, tuple[list[Component], dict[str, np.ndarray]]] = {}
+        for metric in self.metrics.values():
+            metric.reset()
+            self._observe(0.0, metric)
         periods = {self._period[c.name] for c in self._comps}
         periods |= {link.period for link in self._links if link.period is not None}
         self._periods = sorted(periods)
@@ -274,8 +321,25 @@ class Master:
                 )
                 for c in due
             ]
-            plan = self._plans[key] = (pre, steps)
+            observed = []
+            for metric in self.metrics.values():
+                comps, views = self._metric_src[id(metric)]
+                if any(c.name in due_names for c in comps):
+                    observed.append((metric, comps, views))
+            plan = self._plans[key] = (pre, steps, observed)
         return plan
+
+    def _observe(self, t: float, metric: Metric) -> None:
+        src = self._metric_src.get(id(metric))
+        if src is None:
+            comps: dict[str, Component] = {}
+            views = {}
+            for a in metric.addresses:
+                cn, pn = split_address(a)
+                comps[cn] = self.components[cn]
+                views[a] = self.components[cn].y[pn]
+            src = self._metric_src[id(metric)] = (list(comps.values()), views)
+        metric.observe(t, src[1])
 
     def _next_event(self, t: int) -> int:
         return min(-(-t // p) * p for p in self._periods)
@@ -296,7 +360,7 @@ class Master:
         t = self._next_event(self.now)
         last = self.now
         while t < end:
-            pre, steps = self._plan(t)
+            pre, steps, observed = self._plan(t)
             for link, arr in pre:
                 link.sample(t, arr)
             for comp, period, ins, post, rec in steps:
@@ -311,6 +375,8 @@ class Master:
                     tt = comp.time
                     for a, arr in rec:
                         self._rec[a].append((tt, arr.copy()))
+            for metric, comps, views in observed:
+                metric.observe(max(c.time for c in comps), views)
             if bar is not None and t - last >= 1000:
                 bar.update(t - last)
                 last = t

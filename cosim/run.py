@@ -16,6 +16,7 @@ from .errors import CosimError
 from .experiment import CONTROLLERS, Outputs, RunConfig, run_experiment
 from .gait import load_gait
 from .links import POLICIES, LinkSettings
+from .registry import PLUGIN_ENV, PLUGIN_GROUP, load_plugins
 from .scenario import is_scenario_file, load_scenario
 
 __all__ = ["build_parser", "config_from_args", "format_summary", "main"]
@@ -65,9 +66,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jitter", type=_duration, help="random extra delay, up to this much")
     p.add_argument("--loss", type=_probability, help="i.i.d. packet loss probability")
     p.add_argument(
-        "--policy", choices=POLICIES, help="between messages: zero, hold (default) or extrapolate"
+        "--policy",
+        choices=POLICIES.names(),
+        help=f"between messages: {', '.join(POLICIES.names())} (default hold)",
     )
-    p.add_argument("--controller", choices=CONTROLLERS, help="controller (default cpg)")
+    p.add_argument(
+        "--controller",
+        choices=CONTROLLERS.accepted(),
+        metavar="NAME",
+        help=f"controller: {', '.join(CONTROLLERS.names())} (default cpg)",
+    )
     p.add_argument("--params", metavar="FILE", help="gait parameters (TOML/JSON)")
     p.add_argument("--cof", type=float, help="coefficient of friction (default 0.8)")
     p.add_argument("--seed", type=int, help="random seed (default 0)")
@@ -82,6 +90,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--video", action="store_true", default=None, help="write an animated top view (GIF)"
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--plugin",
+        action="append",
+        default=[],
+        metavar="MODULE",
+        help=f"import MODULE first (it may register controllers or link policies); also "
+        f"${PLUGIN_ENV} (comma separated) and the entry-point group {PLUGIN_GROUP}",
+    )
     return p
 
 
@@ -120,9 +136,9 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return replace(cfg, **kw)
 
 
-def _seconds(value) -> str:
-    """A link duration as given (seconds or a string such as ``"50ms"``) in seconds."""
-    return "none" if value is None else f"{parse_duration(value):g}"
+def _seconds(value: float | None) -> str:
+    """A link duration (s) as printed."""
+    return "none" if value is None else f"{value:g}"
 
 
 def format_summary(summary: dict) -> str:
@@ -162,8 +178,20 @@ def format_summary(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def _load_plugins(argv: Sequence[str] | None) -> None:
+    """Import the plugins before the parser is built (their names become valid choices)."""
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--plugin", action="append", default=[])
+    known, _ = pre.parse_known_args(argv)
+    try:
+        load_plugins(known.plugin)
+    except CosimError as e:
+        build_parser().exit(2, f"python -m cosim.run: error: {e}\n")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
+    _load_plugins(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -5,7 +5,7 @@ Layout (every table optional except ``[experiment]``; durations as ``"50ms"``, `
     [experiment]
     morphology = "ybot"        # built-in name, or a morphology file relative to this file
     duration = "30s"
-    controller = "cpg"         # cpg, sinusoidal, fourier, inverse, neural
+    controller = "cpg"         # a name of cosim.controllers.CONTROLLERS (cpg, sinusoidal, ...)
     cof = 0.8
     contact = "default"
     seed = 1
@@ -103,10 +103,15 @@ def scenario_from_mapping(
             morph = str((base / morph).resolve())
         timing = {k: parse_duration(v, f"[timing] {k}") for k, v in data.get("timing", {}).items()}
         link = dict(data.get("link", {}))
+        for k in ("period", "delay", "jitter"):  # seconds from here on
+            if k in link:
+                link[k] = parse_duration(link[k], f"[link] {k}")
         if "burst" in link:
             link["burst"] = GilbertElliott(**link["burst"])
         if "outages" in link:
-            link["outages"] = tuple(tuple(o) for o in link["outages"])
+            link["outages"] = tuple(
+                tuple(parse_duration(v, "[link] outages") for v in o) for o in link["outages"]
+            )
         gait = Gait.from_mapping(data["gait"], f"{where} [gait]") if "gait" in data else None
         return RunConfig(
             morphology=morph,

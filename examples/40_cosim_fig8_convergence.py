@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_csv, save_figure, save_json
 
-from cosim.paper import ChainSetup, convergence_trial
+from cosim.studies.paper import ChainSetup, convergence_trial
 
 POLICIES = ("zero", "hold")
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_csv, save_figure, save_json
 
-from cosim.paper import ChainSetup, body_reference_lags, delay_trial
+from cosim.studies.paper import ChainSetup, body_reference_lags, delay_trial
 
 POLICIES = ("hold", "zero", "extrapolate")
 COMM_PERIOD = 0.05

@@ -1,8 +1,9 @@
 """Thesis 5.3.1: evolving the Y-bot's sinusoidal gait (13 parameters) in simulation.
 
-GA/ES hybrid of :mod:`cosim.evolution` (elites, mutated elite copies, roulette-wheel parents,
+GA/ES hybrid of :mod:`cosim.learning.evolution` (elites, mutated elite copies, roulette-wheel parents,
 intermediate recombination with alpha = 1, mutation rate 1/13); fitness = distance from start
-to end of a 10 s crawl (0 if the robot flips or the simulation diverges), with contact
+to end of a 10 s crawl through the co-simulation master (:class:`cosim.learning.GaitEvaluator`;
+0 if the robot flips or the simulation diverges), with contact
 spheres on every block corner, since evolved gaits tip modules onto their sides. The thesis
 used a population of 50; this example runs 20 x 10 generations (about 12 min here) and
 checkpoints after every evaluation: run it again with the same ``--out`` to resume.
@@ -20,15 +21,8 @@ from pathlib import Path
 
 from _common import cli, save_evolution_history, save_json
 
-from cosim.evolution import EvolutionSettings, evolve, genome_to_sine_gait, sine_gait_space
-from multibody import (
-    ContactSettings,
-    SimSettings,
-    SimulationDiverged,
-    build_robot,
-    load_morphology,
-    run_gait,
-)
+from cosim.learning import EvolutionSettings, GaitEvaluator, evolve, sine_gait_space
+from multibody import ContactSettings, SimSettings
 
 THESIS_YBOT_SINE_CM_S = 6.23  # thesis Table 3.11
 
@@ -49,21 +43,13 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     settings_sim = SimSettings(
         contact=ContactSettings(corners="all"), max_speed=2.0, max_angular_speed=60.0
     )
-    sim = build_robot(load_morphology("ybot"), settings_sim)
-    space = sine_gait_space(sim.joint_names)
-    diverged = []
-
-    def fitness(genome) -> float:
-        try:
-            r = run_gait(sim, genome_to_sine_gait(genome, sim.n_joints), duration)
-        except SimulationDiverged as exc:  # like a fall on the robot: fitness 0
-            diverged.append(str(exc))
-            return 0.0
-        return r.distance if r.upright else 0.0
-
+    # the gait through the co-simulation master; a flip or a divergence gives fitness 0
+    fitness = GaitEvaluator("ybot", duration, settings_sim)
+    space = sine_gait_space(fitness.joint_names)
     res = evolve(
         fitness, space, settings, checkpoint=out / "evolution_checkpoint.json", progress=not short
     )
+    fitness.close()
     history = save_evolution_history(
         out,
         "evolution",
@@ -78,7 +64,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
         "settings": settings.__dict__,
         "evaluation_s": duration,
         "evaluations": res.evaluations,
-        "diverged_this_run": diverged,
+        "diverged_this_run": fitness.diverged,
         "best_distance_m": res.best_fitness,
         "best_speed_cm_s": 100 * res.best_fitness / duration,
         "thesis_hand_tuned_sine_cm_s": THESIS_YBOT_SINE_CM_S,

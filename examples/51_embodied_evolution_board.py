@@ -24,8 +24,8 @@ from pathlib import Path
 from _common import cli, save_evolution_history, save_json
 
 from cosim.adapters.board_plant import RobotCamera, RobotServoPlant
-from cosim.embodied import BoardEvaluator
-from cosim.evolution import EvolutionSettings, evolve, sine_gait_space
+from cosim.learning.embodied import BoardEvaluator
+from cosim.learning.evolution import EvolutionSettings, evolve, sine_gait_space
 from hardware.board import BoardConfig, SimulatedBoard
 from hardware.client import BoardClient
 from multibody import build_robot, load_morphology

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_csv, save_figure, save_json
 
-from cosim.online import OnlineRobot, grid_search, powell_online
+from cosim.learning.online import OnlineRobot, grid_search, powell_online
 
 PAPER = {"amplitude_rad": 0.59, "lag_rad": 0.81, "speed_cm_s": 2.1, "grid_speed_cm_s": 2.06}
 

@@ -136,6 +136,16 @@ class CpgModule(Component):
                     raise ValueError(f"CpgModule {self.name!r}: parameter {idx} not finite: {v}")
                 self._p[idx] = v
 
+    def set_biases(self, biases: Mapping[str, float]) -> None:
+        """Change desired phase biases ``varphi_ij`` (rad) by neighbour name (next step on)."""
+        for n, v in biases.items():
+            if n not in self.neighbours or not np.isfinite(v):
+                raise ValueError(
+                    f"CpgModule {self.name!r}: bias {v!r} for {n!r} (neighbours: "
+                    f"{self.neighbours}) must be finite and for a neighbour"
+                )
+            self._p[5 + 3 * self.k + self.neighbours.index(n)] = v
+
     @property
     def state(self) -> np.ndarray:
         """Current ``(phi, r, dr, x, dx)``."""
@@ -183,6 +193,22 @@ class DistributedCpg:
     def names(self) -> list[str]:
         """Module names in node order."""
         return [m.name for m in self.modules]
+
+    def set_parameters(self, network: CpgNetwork, p: np.ndarray, prefix: str = "") -> None:
+        """Give every module its part of the network's parameter vector ``p`` (next step on).
+
+        ``network`` and ``prefix`` are those the modules were made from
+        (:func:`distributed_cpg`); the states carry over, so the gait changes smoothly.
+        """
+        p = network.check_parameters(p)
+        n, e, nodes = network.n, network.layout.n_edges, network.graph.nodes
+        b = p[3 * n + 2 + e :]
+        biases: list[dict[str, float]] = [{} for _ in range(n)]
+        for k, (i, j, _w, _b) in enumerate(network.graph.directed()):
+            biases[i][prefix + nodes[j]] = float(b[k])
+        for i, mod in enumerate(self.modules):
+            mod.set_parameters(p[i], p[n + i], p[2 * n + i], p[3 * n], p[3 * n + 1])
+            mod.set_biases(biases[i])
 
     def drive(self, master, dst: str, mux: str = "mux") -> None:
         """Gather every module's ``theta`` (node order) in a :class:`Mux` feeding input ``dst``.

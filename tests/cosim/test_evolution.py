@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cosim.errors import EvolutionError
-from cosim.evolution import (
+from cosim.learning.evolution import (
     EvolutionSettings,
     GeneSpace,
     GeneticEvolution,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from cosim.errors import EvolutionError
-from cosim.online import OnlineRobot, SnakeParameters, grid_search, powell_online
+from cosim.learning.online import OnlineRobot, SnakeParameters, grid_search, powell_online
 
 PEAK = np.array([0.45, 1.2])
 
