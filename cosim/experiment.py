@@ -13,7 +13,6 @@ from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
 
-
 from .adapters import RobotPlant
 from .controllers import CONTROLLERS, ControllerContext
 from .errors import RegistryError, ScenarioError

@@ -56,11 +56,13 @@ class _Planar:
         self.reset()
 
     def reset(self) -> None:
+        """Forget every observation."""
         self.t0 = self.t1 = math.nan
         self.p0: np.ndarray | None = None
         self.p1: np.ndarray | None = None
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
+        """Take the outputs valid at ``t`` (s)."""
         p = outputs[self.addresses[0]]
         if self.p0 is None:
             self.t0, self.p0 = t, p.copy()
@@ -115,9 +117,11 @@ class Heading:
         self.reset()
 
     def reset(self) -> None:
+        """Forget every observation."""
         self._last = math.nan
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
+        """Take the outputs valid at ``t`` (s)."""
         self._last = float(outputs[self.addresses[0]][0])
 
     def value(self) -> float:
@@ -139,10 +143,12 @@ class Falls:
         self.reset()
 
     def reset(self) -> None:
+        """Forget every observation."""
         self.count = 0
         self.upright = True
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
+        """Take the outputs valid at ``t`` (s)."""
         up = bool(outputs[self.addresses[0]][0] > 0.5)
         if self.upright and not up:
             self.count += 1
@@ -183,17 +189,25 @@ class PhaseLagError:
         self.reset()
 
     def reset(self) -> None:
+        """Forget every observation."""
         self._t: list[float] = []
         self._phi: list[list[float]] = []
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
+        """Take the outputs valid at ``t`` (s)."""
         self._t.append(t)
         self._phi.append([float(outputs[a][0]) for a in self.addresses])
 
     def value(self) -> dict:
-        """``window_s``, ``mean_abs_error_rad``, ``max_abs_error_rad`` (over the window's
-        samples and pairs), ``per_pair_mean_error_rad`` (|circular-mean error|) and
-        ``per_pair_sd_rad`` (circular SD of each lag)."""
+        """Phase-lag errors over the last half of the record (rad).
+
+        Returns
+        -------
+        dict
+            ``window_s``; ``mean_abs_error_rad``, ``max_abs_error_rad`` over the window's
+            samples and pairs; ``per_pair_mean_error_rad`` (|circular-mean error|) and
+            ``per_pair_sd_rad`` (circular SD of each lag).
+        """
         from oscillators.analysis import phase_differences, phases_from_states
 
         t = np.asarray(self._t)

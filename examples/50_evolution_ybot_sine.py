@@ -1,10 +1,10 @@
 """Thesis 5.3.1: evolving the Y-bot's sinusoidal gait (13 parameters) in simulation.
 
-GA/ES hybrid of :mod:`cosim.learning.evolution` (elites, mutated elite copies, roulette-wheel parents,
-intermediate recombination with alpha = 1, mutation rate 1/13); fitness = distance from start
-to end of a 10 s crawl through the co-simulation master (:class:`cosim.learning.GaitEvaluator`;
-0 if the robot flips or the simulation diverges), with contact
-spheres on every block corner, since evolved gaits tip modules onto their sides. The thesis
+GA/ES hybrid of :mod:`cosim.learning.evolution` (elites, mutated elite copies, roulette-wheel
+parents, intermediate recombination with alpha = 1, mutation rate 1/13); fitness = distance
+from start to end of a 10 s crawl through the co-simulation master
+(:class:`cosim.learning.GaitEvaluator`; 0 if the robot flips or the simulation diverges), with
+contact spheres on every block corner, since evolved gaits tip modules onto their sides. The thesis
 used a population of 50; this example runs 20 x 10 generations (about 12 min here) and
 checkpoints after every evaluation: run it again with the same ``--out`` to resume.
 

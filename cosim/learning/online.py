@@ -1,11 +1,12 @@
 """Online optimisation of CPG parameters while the robot moves (paper 4.2 and 5.2, SPEC 4).
 
 The robot (:class:`OnlineRobot`: a distributed CPG over links and the Exudyn body, stepped by
-the :class:`cosim.Master`) never stops and is never reset: every evaluation first "uploads" the new parameters
-(the old gait keeps running for ``upload_s``, as the paper's 8 s of transmission to the modules),
-then lets the CPG and the body settle on the new gait (``settle_s``, 7 s), then measures the
-speed over ``window_s`` (8 s): the distance between the marker's positions at the end and the
-start of the window, in any direction, divided by the window. The CPG's amplitude and phase
+the :class:`cosim.Master`) never stops and is never reset: every evaluation first "uploads"
+the new parameters (the old gait keeps running for ``upload_s``, as the paper's 8 s of
+transmission to the modules), then lets the CPG and the body settle on the new gait
+(``settle_s``, 7 s), then measures the speed over ``window_s`` (8 s): the distance between
+the marker's positions at the end and the start of the window, in any direction, divided by
+the window (the master's :class:`cosim.metrics.Speed`). The CPG's amplitude and phase
 dynamics make every parameter change smooth, which is what lets the search run online.
 
 :func:`powell_online` maximises that speed with Powell's method (Brent line searches; the
