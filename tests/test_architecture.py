@@ -46,3 +46,79 @@ def test_public_api_is_declared(package):
     assert len(set(names)) == len(names), f"{package}.__all__ lists a name twice"
     for name in names:
         assert hasattr(mod, name), f"{package}.__all__ names missing {name!r}"
+
+
+# cosim: the engine (everything but the driver subpackages) never imports its drivers
+COSIM_DRIVERS = ("cosim.learning", "cosim.studies")
+
+
+def _cosim_imports(path: Path, text: str | None = None) -> set[str]:
+    """Absolute module names imported by a file of the cosim package (relative ones resolved).
+
+    ``path`` is the file's path under the repository root; ``text`` its source (default read).
+    """
+    rel = path.relative_to(ROOT).with_suffix("")
+    parts = list(rel.parts[:-1] if rel.name == "__init__" else rel.parts)
+    tree = ast.parse(path.read_text() if text is None else text, filename=str(path))
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                pkg = parts[: len(parts) - node.level + (rel.name == "__init__")]
+                base = ".".join(pkg + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            out.add(base)
+            out |= {f"{base}.{a.name}" for a in node.names}
+    return out
+
+
+def _engine_files() -> list[Path]:
+    drivers = [ROOT / d.replace(".", "/") for d in COSIM_DRIVERS]
+    return [
+        p
+        for p in sorted((ROOT / "cosim").rglob("*.py"))
+        if not any(p.is_relative_to(d) for d in drivers)
+    ]
+
+
+def test_cosim_engine_never_imports_its_drivers():
+    from cosim._moved import MOVED
+
+    shims = {ROOT / (old.replace(".", "/") + ".py") for old in MOVED}
+    bad = []
+    for path in _engine_files():
+        if path in shims or path.name == "_moved.py":  # the deprecated aliases point there
+            continue
+        for name in _cosim_imports(path):
+            if any(name == d or name.startswith(d + ".") for d in COSIM_DRIVERS):
+                bad.append(f"{path.relative_to(ROOT)} imports {name}")
+    assert not bad, "the cosim engine must not import its drivers:\n" + "\n".join(bad)
+    assert len(_engine_files()) > 10  # the walk found the engine
+
+
+def test_the_import_walk_sees_relative_imports_of_drivers():
+    """The rule above can fail: a relative import of a driver is seen."""
+    fake = ROOT / "cosim" / "adapters" / "probe.py"
+    names = _cosim_imports(fake, "from ..learning import evolution\nfrom . import python\n")
+    assert "cosim.learning.evolution" in names and "cosim.adapters.python" in names
+
+
+def test_moved_modules_keep_working_with_a_deprecation_warning():
+    import importlib
+    import sys
+    import warnings
+
+    from cosim._moved import MOVED
+
+    for old, new in MOVED.items():
+        sys.modules.pop(old, None)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            mod = importlib.import_module(old)
+        assert mod is importlib.import_module(new)
+        assert any(
+            issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught
+        ), old
