@@ -23,7 +23,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Distance", "Falls", "Heading", "Metric", "PhaseLagError", "Speed"]
+__all__ = ["Distance", "Falls", "Heading", "Metric", "PhaseLagError", "Speed", "joint_phases"]
 
 
 @runtime_checkable
@@ -159,22 +159,50 @@ class Falls:
         return self.count
 
 
+def joint_phases(t: np.ndarray, q: np.ndarray):
+    """Phases of measured joint angles from their peaks, trimmed to where all are defined.
+
+    Parameters
+    ----------
+    t
+        Times (s), shape ``(n,)``.
+    q
+        Joint angles (rad), shape ``(n, joints)``.
+
+    Returns
+    -------
+    oscillators.analysis.PhaseData
+    """
+    from oscillators.analysis import PhaseData, phases_from_events
+
+    ph = phases_from_events(t, q)
+    ok = np.all(np.isfinite(ph.phase), axis=1)
+    return PhaseData(t[ok], ph.phase[ok], "events")
+
+
 class PhaseLagError:
     """Phase-lag errors (rad) of coupled oscillators against their desired lags.
 
-    Observes every module's ``(phi, r)`` output and, on :meth:`value`, takes the phases from
-    the states (:func:`oscillators.analysis.phases_from_states`), the pair differences over
-    the last half of the record (:func:`oscillators.analysis.phase_differences`) and their
-    deviation from the desired lags.
+    With ``phases="states"`` it observes every module's ``(phi, r)`` output and takes the
+    phases from the states (:func:`oscillators.analysis.phases_from_states`); with
+    ``phases="events"`` the outputs are joint angles (every column of every address) and the
+    phases come from their peaks (:func:`joint_phases`). On :meth:`value` the pair
+    differences over the window (:func:`oscillators.analysis.phase_differences`) are compared
+    with the desired lags.
 
     Parameters
     ----------
     addresses
-        One ``"<module>.pr"`` output per oscillator, in node order.
+        ``"<module>.pr"`` outputs, one per oscillator in node order (``"states"``), or
+        joint-angle outputs such as ``"plant.q"`` (``"events"``).
     pairs
-        Coupled ``(i, j)`` index pairs into ``addresses``.
+        Coupled ``(i, j)`` index pairs into the oscillators.
     desired
         Desired ``phi_j - phi_i`` per pair (rad).
+    window_s
+        Statistics over the last ``window_s`` s of the record; ``None``: its last half.
+    phases
+        ``"states"`` or ``"events"``.
     """
 
     def __init__(
@@ -182,43 +210,56 @@ class PhaseLagError:
         addresses: Sequence[str],
         pairs: Sequence[tuple[int, int]],
         desired: Sequence[float],
+        window_s: float | None = None,
+        phases: str = "states",
     ) -> None:
+        if phases not in ("states", "events"):
+            raise ValueError(f"PhaseLagError.phases must be 'states' or 'events', got {phases!r}")
         self.addresses = tuple(addresses)
         self.pairs = [tuple(p) for p in pairs]
         self.desired = np.asarray(desired, dtype=float)
+        self.window_s = window_s
+        self.phases = phases
         self.reset()
 
     def reset(self) -> None:
         """Forget every observation."""
         self._t: list[float] = []
-        self._phi: list[list[float]] = []
+        self._phi: list = []
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
         """Take the outputs valid at ``t`` (s)."""
         self._t.append(t)
-        self._phi.append([float(outputs[a][0]) for a in self.addresses])
+        if self.phases == "states":
+            self._phi.append([float(outputs[a][0]) for a in self.addresses])
+        else:
+            self._phi.append(np.concatenate([outputs[a] for a in self.addresses]))
 
     def value(self) -> dict:
-        """Phase-lag errors over the last half of the record (rad).
+        """Phase-lag errors over the window (rad).
 
         Returns
         -------
         dict
             ``window_s``; ``mean_abs_error_rad``, ``max_abs_error_rad`` over the window's
-            samples and pairs; ``per_pair_mean_error_rad`` (|circular-mean error|) and
-            ``per_pair_sd_rad`` (circular SD of each lag).
+            samples and pairs; ``per_pair_mean_error_rad`` (|circular-mean error|),
+            ``per_pair_sd_rad`` (circular SD of each lag) and ``per_pair_lag_rad`` (circular
+            mean of each lag).
         """
         from oscillators.analysis import phase_differences, phases_from_states
 
         t = np.asarray(self._t)
         phi = np.asarray(self._phi)
-        lock = phase_differences(phases_from_states(t, phi), self.pairs, self.desired)
-        sel = (t >= lock.window[0]) & (t <= lock.window[1])
+        ph = phases_from_states(t, phi) if self.phases == "states" else joint_phases(t, phi)
+        window = None if self.window_s is None else (ph.t[-1] - self.window_s, ph.t[-1])
+        lock = phase_differences(ph, self.pairs, self.desired, window)
+        sel = (ph.t >= lock.window[0]) & (ph.t <= lock.window[1])
         dev = np.abs(np.angle(np.exp(1j * (lock.differences[sel] - self.desired))))
         return {
-            "window_s": list(lock.window),
+            "window_s": [float(w) for w in lock.window],
             "mean_abs_error_rad": float(dev.mean()),
             "max_abs_error_rad": float(dev.max()),
             "per_pair_mean_error_rad": np.abs(lock.error).tolist(),
             "per_pair_sd_rad": lock.circular_sd.tolist(),
+            "per_pair_lag_rad": lock.mean.tolist(),
         }

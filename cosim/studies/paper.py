@@ -39,7 +39,6 @@ from oscillators import CpgNetwork, chain
 from oscillators.analysis import (
     PhaseData,
     cycles_to_converge,
-    phases_from_events,
     phases_from_states,
     wrap,
 )
@@ -49,6 +48,7 @@ from ..adapters import RobotPlant, distributed_cpg
 from ..errors import CosimError
 from ..links import LinkSettings
 from ..master import Master
+from ..metrics import PhaseLagError, joint_phases
 
 __all__ = [
     "ChainSetup",
@@ -130,7 +130,15 @@ class ChainSetup:
 class _Trial:
     """One distributed-CPG run (optionally with the body), advanced in chunks."""
 
-    def __init__(self, setup: ChainSetup, x0, link: LinkSettings, body: bool, seed: int):
+    def __init__(
+        self,
+        setup: ChainSetup,
+        x0,
+        link: LinkSettings,
+        body: bool,
+        seed: int,
+        desired: np.ndarray | None = None,
+    ):
         net, p = setup.network()
         d = distributed_cpg(net, p, x0, link=link, step=setup.dt)
         self.names = d.names
@@ -142,6 +150,11 @@ class _Trial:
             m.add(RobotPlant("plant", setup.morphology, step=setup.dt))
             d.drive(m, "plant.q_ref")
             m.record("plant.q")
+        # the lag error of the last 2 s: of the joints' peaks with the body, else the states
+        desired = np.full(setup.n - 1, setup.lag) if desired is None else desired
+        src = ["plant.q"] if body else [f"{n}.pr" for n in d.names]
+        lag = PhaseLagError(src, setup.pairs, desired, 2.0, "events" if body else "states")
+        m.add_metric("lag", lag)
         self.master = m
 
     def advance(self, duration: float) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
@@ -156,27 +169,8 @@ class _Trial:
         self.master.close()
 
 
-def _run(setup: ChainSetup, x0, link: LinkSettings, duration: float, body: bool, seed: int):
-    trial = _Trial(setup, x0, link, body, seed)
-    try:
-        return trial.advance(duration)
-    finally:
-        trial.close()
-
-
-def joint_phases(t: np.ndarray, q: np.ndarray) -> PhaseData:
-    """Phases of measured joint angles from their peaks, trimmed to where all are defined."""
-    ph = phases_from_events(t, q)
-    ok = np.all(np.isfinite(ph.phase), axis=1)
-    return PhaseData(t[ok], ph.phase[ok], "events")
-
-
 def _lags(ph: PhaseData, pairs) -> np.ndarray:
     return np.array([wrap(ph.phase[:, j] - ph.phase[:, i]) for i, j in pairs]).T
-
-
-def _phases(setup: ChainSetup, t, phi, q) -> PhaseData:
-    return joint_phases(t, q) if q is not None else phases_from_states(t, phi)
 
 
 def convergence_trial(
@@ -264,8 +258,18 @@ def body_reference_lags(
     snake's slow drift of its lags is the same in both; circular mean over the last 2 s.
     """
     x0 = setup.initial_state(start, seed)
-    t, _phi, q = _run(setup, x0, LinkSettings(period=setup.dt), duration, True, seed)
-    return _tail_lags(setup, joint_phases(t, q), 2.0)
+    lag = _final_lag(setup, x0, LinkSettings(period=setup.dt), duration, True, seed, None)
+    return np.asarray(lag["per_pair_lag_rad"])
+
+
+def _final_lag(setup, x0, link, duration, body, seed, desired) -> dict:
+    """The ``lag`` metric (:class:`cosim.metrics.PhaseLagError`) at the end of one run."""
+    trial = _Trial(setup, x0, link, body, seed, desired)
+    try:
+        trial.master.run(duration)
+        return trial.master.metric("lag").value()
+    finally:
+        trial.close()
 
 
 def _tail_lags(setup: ChainSetup, ph: PhaseData, window: float) -> np.ndarray:
@@ -317,8 +321,7 @@ def delay_trial(
     if body and body_lags is None:
         raise CosimError("delay_trial(body=True) needs body_lags (see body_reference_lags)")
     link = LinkSettings(period=comm_period, delay=delay, policy=policy)
-    t, phi, q = _run(setup, setup.initial_state(start, seed), link, duration, body, seed)
-    ph = _phases(setup, t, phi, q)
-    desired = np.asarray(body_lags) if body else np.full(setup.n - 1, setup.lag)
-    err = np.abs(wrap(_tail_lags(setup, ph, 2.0) - desired))
+    desired = np.asarray(body_lags) if body else None
+    lag = _final_lag(setup, setup.initial_state(start, seed), link, duration, body, seed, desired)
+    err = np.asarray(lag["per_pair_mean_error_rad"])
     return float(err.mean()), float(err.max())

@@ -190,3 +190,19 @@ def test_sine_gait_genome_of_the_ybot_has_the_thesis_13_parameters_and_crawls():
     assert res.best_fitness > 0.005 and res.evaluations == 7
     with pytest.raises(EvolutionError, match="has 7 genes, got 3"):
         genome_to_sine_gait(np.zeros(3), 2)
+
+
+def test_gait_evaluator_through_the_master_equals_the_open_loop_gait():
+    """The master's evaluation of a genome is the plain open-loop crawl, to the last bit."""
+    from cosim import LinkSettings
+    from cosim.learning import GaitEvaluator
+    from multibody import build_robot, load_morphology, run_gait
+
+    g = np.array([0.6, 0, 0, 0.6, 0, 0, 0.6, 0, 1.2, 0.6, 0, 2.4, 1.0])
+    ev = GaitEvaluator("ybot", 2.0)
+    first, again = ev(g), ev(g)  # every evaluation starts from a fresh robot
+    ref = run_gait(build_robot(load_morphology("ybot")), genome_to_sine_gait(g, 4), 2.0)
+    assert first == again == ref.distance and ref.upright
+    assert ev.log[0] == {"distance_m": first, "falls": 0, "upright": True, "fitness": first}
+    delayed = GaitEvaluator("ybot", 2.0, link=LinkSettings(delay="50ms"))(g)
+    assert 0.005 < delayed and abs(delayed - first) > 1e-4  # the set-point link applies

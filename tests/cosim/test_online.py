@@ -89,3 +89,27 @@ def test_the_snake_keeps_moving_across_parameter_changes():
     assert 0.005 < np.linalg.norm(robot.marker_xy() - pos1) < 0.05
     with pytest.raises(EvolutionError, match="window_s, dt > 0"):
         OnlineRobot(window_s=0.0)
+
+
+def test_links_apply_while_the_snake_moves():
+    """The online robot is stepped by the master: delay and loss act on the CPG's links."""
+    from cosim import LinkSettings
+
+    x = np.array([0.59, 0.81])
+    direct = OnlineRobot(upload_s=0.5, settle_s=1.0, window_s=1.0)
+    lossy = OnlineRobot(
+        upload_s=0.5,
+        settle_s=1.0,
+        window_s=1.0,
+        link=LinkSettings(period="10ms", delay="100ms", loss=0.3),
+        seed=1,
+    )
+    v_direct, v_lossy = direct.evaluate(x), lossy.evaluate(x)
+    totals = lossy.master.result().link_totals()
+    pr = {k: v for k, v in lossy.master.result().links.items() if ".pr->" in k}
+    assert len(pr) == 8  # a 5-module chain: 4 couplings, both ways
+    sent = sum(v["sent"] for v in pr.values())
+    assert sent == 8 * 250  # every 10 ms for 2.5 s
+    assert 0.2 < sum(v["lost"] for v in pr.values()) / sent < 0.4
+    assert totals["lost"] > 0 and v_direct > 0 and v_lossy > 0
+    assert abs(v_lossy - v_direct) > 1e-4  # the links changed the gait
