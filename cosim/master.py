@@ -302,6 +302,7 @@ class Master:
         plan = self._plans.get(key)
         if plan is None:
             due = [c for c in self._comps if t % self._period[c.name] == 0]
+            order = self._comps
             due_names = {c.name for c in due}
             pre, post = [], {c.name: [] for c in due if c.feedthrough}
             for link, comp, arr in self._src:
@@ -324,8 +325,9 @@ class Master:
             observed = []
             for metric in self.metrics.values():
                 comps, views = self._metric_src[id(metric)]
-                if any(c.name in due_names for c in comps):
-                    observed.append((metric, comps, views))
+                due_here = [c for c in comps if c.name in due_names]
+                if due_here:  # its time: that of the component stepping last here
+                    observed.append((metric, max(due_here, key=order.index), views))
             plan = self._plans[key] = (pre, steps, observed)
         return plan
 
@@ -375,8 +377,8 @@ class Master:
                     tt = comp.time
                     for a, arr in rec:
                         self._rec[a].append((tt, arr.copy()))
-            for metric, comps, views in observed:
-                metric.observe(max(c.time for c in comps), views)
+            for metric, clock, views in observed:
+                metric.observe(clock.time, views)
             if bar is not None and t - last >= 1000:
                 bar.update(t - last)
                 last = t

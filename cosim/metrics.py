@@ -49,7 +49,11 @@ class Metric(Protocol):
 
 
 class _Planar:
-    """First and last planar position of a marker (m) and their times (s)."""
+    """First and last planar position of a marker (m) and their times (s).
+
+    The last position is the observed output itself (a live view: every step of its
+    component is observed), copied only when asked for.
+    """
 
     def __init__(self, address: str) -> None:
         self.addresses = (address,)
@@ -59,21 +63,27 @@ class _Planar:
         """Forget every observation."""
         self.t0 = self.t1 = math.nan
         self.p0: np.ndarray | None = None
-        self.p1: np.ndarray | None = None
+        self._last: np.ndarray | None = None
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
         """Take the outputs valid at ``t`` (s)."""
-        p = outputs[self.addresses[0]]
         if self.p0 is None:
-            self.t0, self.p0 = t, p.copy()
-        self.t1, self.p1 = t, p.copy()
+            self.p0 = outputs[self.addresses[0]].copy()
+            self.t0 = t
+            self._last = outputs[self.addresses[0]]
+        self.t1 = t
+
+    @property
+    def p1(self) -> np.ndarray | None:
+        """Last observed position (m)."""
+        return None if self._last is None else self._last.copy()
 
     @property
     def displacement(self) -> np.ndarray:
         """Last minus first position (m, as many values as the output has)."""
         if self.p0 is None:
             return np.zeros(2)
-        return self.p1 - self.p0
+        return self._last - self.p0
 
     def _distance(self) -> float:
         d = self.displacement
@@ -149,7 +159,7 @@ class Falls:
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
         """Take the outputs valid at ``t`` (s)."""
-        up = bool(outputs[self.addresses[0]][0] > 0.5)
+        up = float(outputs[self.addresses[0]][0]) > 0.5
         if self.upright and not up:
             self.count += 1
         self.upright = up
@@ -226,14 +236,18 @@ class PhaseLagError:
         """Forget every observation."""
         self._t: list[float] = []
         self._phi: list = []
+        self._outputs: Mapping[str, np.ndarray] | None = None
+        self._views: list[np.ndarray] = []
 
     def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
         """Take the outputs valid at ``t`` (s)."""
+        if outputs is not self._outputs:  # the master passes the same live views each time
+            self._outputs, self._views = outputs, [outputs[a] for a in self.addresses]
         self._t.append(t)
         if self.phases == "states":
-            self._phi.append([float(outputs[a][0]) for a in self.addresses])
+            self._phi.append([v.item(0) for v in self._views])
         else:
-            self._phi.append(np.concatenate([outputs[a] for a in self.addresses]))
+            self._phi.append(np.concatenate(self._views))
 
     def value(self) -> dict:
         """Phase-lag errors over the window (rad).
