@@ -137,3 +137,25 @@ def test_seeded_master_runs_are_bit_identical_and_seed_matters(make_ramp, make_e
     assert r1.trace == r2.trace
     np.testing.assert_array_equal(r1["b.v"][1], r2["b.v"][1])
     assert r1.trace != r3.trace
+
+
+def test_link_settings_store_seconds_parsed_once():
+    s = LinkSettings(period="10ms", delay="50ms", jitter="2ms", outages=(("1s", "1500ms"),))
+    assert (s.period, s.delay, s.jitter) == (0.01, 0.05, 0.002)
+    assert all(type(v) is float for v in (s.period, s.delay, s.jitter))
+    assert s.outages == ((1.0, 1.5),)
+    assert LinkSettings(delay=0.05) == s.__class__(delay="50ms")  # the same settings
+    with pytest.raises(LinkSettingsError, match="end >= start"):
+        LinkSettings(outages=(("2s", "1s"),))
+
+
+@given(
+    value=st.floats(min_value=0, max_value=1e4, allow_nan=False, allow_infinity=False),
+    unit=st.sampled_from(["us", "ms", "s", "min", "h"]),
+)
+def test_a_duration_string_is_its_number_times_the_unit(value, unit):
+    from cosim import parse_duration
+
+    factor = {"us": 1e-6, "ms": 1e-3, "s": 1.0, "min": 60.0, "h": 3600.0}[unit]
+    text = f"{value!r}{unit}"
+    assert parse_duration(text) == pytest.approx(value * factor, rel=1e-12, abs=0)

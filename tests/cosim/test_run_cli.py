@@ -195,6 +195,8 @@ plot = false
     )
     cfg = load_scenario(sc)
     assert cfg.link.policy == "extrapolate" and cfg.link.burst.p_bad_good == 0.5
+    # durations are seconds from the file on: parsed once where they are read
+    assert (cfg.link.period, cfg.link.delay, cfg.link.outages) == (0.05, 0.1, ((0.2, 0.4),))
     assert cfg.gait.frequency == 1.0 and cfg.gait.offset == (0.0,) * 4
     assert main([str(sc), "--quiet"]) == 0
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
