@@ -5,7 +5,7 @@ Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
 * ``cosim_overhead_pct``        (time through the master - time of a hand-written loop) /
   wall time through the master, in %, for the Y-bot with its distributed CPG (4 compiled
   oscillators, 8 links, a mux and the Exudyn plant, 10 ms steps, the signals of
-  ``python -m cosim.run`` recorded in both); target <= 10 %
+  ``python -m cosim.run`` recorded in both, its metrics observed by the master); target <= 5 %
 * ``cosim_overhead_us_per_step`` the same difference per 10 ms macro step (us)
 * ``cosim_ybot_rtf`` / ``direct_ybot_rtf``  real-time factors (wall) of the two loops
 * ``cpg_module_buffer_call_us`` one compiled oscillator step from Python through
