@@ -194,6 +194,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     _load_plugins(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.controller is not None and args.controller not in CONTROLLERS.names():
+        new = CONTROLLERS.canonical(args.controller)  # a deprecated alias: say so
+        old = args.controller
+        print(f"{parser.prog}: --controller {old} is deprecated, use {new}", file=sys.stderr)
+        args.controller = new
     try:
         cfg = config_from_args(args)
         summary = run_experiment(cfg, progress=False if args.quiet else None)

@@ -140,3 +140,12 @@ def test_a_plugin_from_the_environment_in_a_subprocess(tmp_path):
     )
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert "LOCO_COSIM_PLUGINS: cannot import plugin module 'no_such_plugin_module'" in proc.stderr
+
+
+def test_the_cli_accepts_a_deprecated_controller_name_and_says_so(tmp_path, capsys):
+    out = tmp_path / "inv"
+    argv = ["ybot", "--controller", "inverse", "--duration", "0.05s", "--out", str(out)]
+    with pytest.warns(DeprecationWarning):
+        assert main([*argv, "--quiet", "--no-plot"]) == 0
+    assert "--controller inverse is deprecated, use invsin" in capsys.readouterr().err
+    assert json.loads((out / "summary.json").read_text())["settings"]["controller"] == "invsin"
