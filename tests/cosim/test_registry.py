@@ -53,7 +53,7 @@ def test_built_in_controllers_are_registered_under_their_kind():
     assert set(POLICIES.names()) == {"zero", "hold", "extrapolate"}
 
 
-@pytest.mark.parametrize("name", BUILT_IN)
+@pytest.mark.parametrize("name", CONTROLLERS.names())
 def test_every_registered_controller_builds_and_steps(name):
     m, info = build_master(RunConfig(morphology="ybot", controller=name, duration=0.02))
     res = m.run(0.02)
@@ -64,6 +64,17 @@ def test_every_registered_controller_builds_and_steps(name):
     else:  # the CLI name is the controller's kind
         assert m.components["controller"].controller.kind == name
     m.close()
+
+
+@pytest.mark.parametrize("policy", POLICIES.names())
+def test_every_registered_policy_drives_a_delayed_link(policy, make_ramp, make_echo):
+    m = Master(tick="1ms")
+    m.add(make_ramp("a", 0.002), make_echo("b", 0.002))
+    m.connect("a.y", "b.u", LinkSettings(period="2ms", delay="4ms", policy=policy))
+    m.record("b.v")
+    _, v = m.run("20ms")["b.v"]
+    assert np.all(v[:3] == 0)  # nothing arrived before 4 ms: zeros
+    assert np.all(np.isfinite(v)) and v[-1, 0] > 100  # then the ramp's values
 
 
 def test_unknown_controller_and_policy_errors_list_the_valid_names():
