@@ -8,7 +8,8 @@ communication instant). At an event tick ``t``:
 1. links whose source is not feedthrough (or not due) sample the source output valid at ``t``;
 2. due components, in an order where every zero-delay link out of a feedthrough component
    comes before its receiver, read their inputs from their links and step ``t -> t + h``;
-   after a feedthrough component steps, its outgoing links sample it.
+   after a feedthrough component steps, its outgoing links sample it;
+3. metrics (:mod:`cosim.metrics`) reading a component that stepped observe its outputs.
 
 So with zero delay a receiver sees the sender's state at ``t`` (the explicit, Jacobi coupling
 of a monolithic Euler step), and zero-delay cycles through feedthrough components only are
@@ -285,7 +286,8 @@ class Master:
             cn, pn = split_address(a)
             self._rec_by_comp.setdefault(cn, []).append((a, self.components[cn].y[pn]))
             self._rec[a].append((0.0, self.components[cn].y[pn].copy()))
-        self._metric_src: dict[str, tuple[list[Component], dict[str, np.ndarray]]] = {}
+        # per metric (by id): the components it reads and live views of its outputs
+        self._metric_src: dict[int, tuple[list[Component], dict[str, np.ndarray]]] = {}
         for metric in self.metrics.values():
             metric.reset()
             self._observe(0.0, metric)
