@@ -1,9 +1,10 @@
 """Name -> entry point registries (the model: Gymnasium's ``register(id, entry_point)``).
 
-A :class:`Registry` maps names to entry points: a callable, or a ``"module:attribute"``
-string imported on first use. :meth:`Registry.make` calls the entry point; an unknown name is a
-:class:`~cosim.errors.RegistryError` listing the registered names. Deprecated aliases resolve
-to their new name with a :class:`DeprecationWarning`.
+A :class:`Registry` (the generic :class:`multibody.Registry`, with lazy entry points and
+deprecated aliases) maps names to entry points: a callable, or a ``"module:attribute"``
+string imported on first use. ``make(name, **kwargs)`` calls the entry point; an unknown name
+is a :class:`~cosim.errors.RegistryError` listing the registered names. Deprecated aliases
+resolve to their new name with a :class:`DeprecationWarning`.
 
 Plugins: :func:`load_plugins` imports modules named in ``LOCO_COSIM_PLUGINS`` (comma
 separated) and every entry point of the group ``loco_cosim.plugins``; a plugin module
@@ -16,7 +17,9 @@ import importlib
 import os
 import warnings
 from collections.abc import Callable, Iterable
-from typing import Any, Generic, TypeVar
+from typing import Any, TypeVar
+
+from multibody import Registry as _BaseRegistry
 
 from .errors import RegistryError
 
@@ -27,8 +30,8 @@ PLUGIN_ENV = "LOCO_COSIM_PLUGINS"
 PLUGIN_GROUP = "loco_cosim.plugins"
 
 
-class Registry(Generic[T]):
-    """Entry points by name.
+class Registry(_BaseRegistry[T]):
+    """Entry points by name: :class:`multibody.Registry` with lazy entry points and aliases.
 
     Parameters
     ----------
@@ -37,8 +40,8 @@ class Registry(Generic[T]):
     """
 
     def __init__(self, what: str) -> None:
+        super().__init__(what, RegistryError)
         self.what = what
-        self._entries: dict[str, Callable[..., T] | str] = {}
         self._aliases: dict[str, str] = {}
 
     def register(
@@ -49,46 +52,33 @@ class Registry(Generic[T]):
         Raises
         ------
         RegistryError
-            ``name`` is taken (and ``replace`` is False) or not a plain identifier.
+            ``name`` is taken (and ``replace`` is False) or not a plain word.
         """
         if not (isinstance(name, str) and name.replace("_", "").replace("-", "").isalnum()):
             raise RegistryError(f"{self.what} name must be a word like 'sinusoidal': {name!r}")
-        if not replace and (name in self._entries or name in self._aliases):
+        if not replace and name in self._aliases:
             raise RegistryError(f"{self.what} {name!r} is already registered")
         if isinstance(entry_point, str) and ":" not in entry_point:
             raise RegistryError(
                 f"{self.what} {name!r}: entry point {entry_point!r} is not 'module:attribute'"
             )
-        self._entries[name] = entry_point
+        super().register(name, entry_point, replace=replace)
 
     def deprecate(self, alias: str, name: str) -> None:
         """Accept ``alias`` for ``name`` for one release, with a DeprecationWarning."""
         self.canonical(name)
         self._aliases[alias] = name
 
-    def names(self) -> tuple[str, ...]:
-        """Registered names in registration order (aliases left out)."""
-        return tuple(self._entries)
-
     def accepted(self) -> tuple[str, ...]:
         """Registered names and their deprecated aliases (for CLI choices)."""
-        return (*self._entries, *self._aliases)
-
-    def __iter__(self):
-        return iter(self._entries)
-
-    def __len__(self) -> int:
-        return len(self._entries)
-
-    def __repr__(self) -> str:
-        return f"Registry({self.what!r}: {', '.join(self.names())})"
+        return (*self.names(), *self._aliases)
 
     def __contains__(self, name: object) -> bool:
-        return name in self._entries or name in self._aliases
+        return super().__contains__(name) or name in self._aliases
 
     def canonical(self, name: str, where: str = "") -> str:
         """The registered name for ``name`` (an alias warns); unknown names raise."""
-        if name in self._entries:
+        if super().__contains__(name):
             return name
         if name in self._aliases:
             new = self._aliases[name]
@@ -101,7 +91,7 @@ class Registry(Generic[T]):
             f"{at}unknown {self.what} {name!r}; registered: {', '.join(self.names())}"
         )
 
-    def entry_point(self, name: str) -> Callable[..., T]:
+    def entry(self, name: str) -> Callable[..., T]:
         """The callable registered as ``name`` (a string entry point is imported now)."""
         key = self.canonical(name)
         ep = self._entries[key]
@@ -115,10 +105,6 @@ class Registry(Generic[T]):
                 raise RegistryError(f"{self.what} {key!r}: cannot load {ep!r} ({e})") from e
             self._entries[key] = ep = obj
         return ep
-
-    def make(self, name: str, *args: Any, **kwargs: Any) -> T:
-        """Call the entry point of ``name`` with ``args``, ``kwargs``."""
-        return self.entry_point(name)(*args, **kwargs)
 
 
 def load_plugins(modules: Iterable[str] = ()) -> list[str]:
