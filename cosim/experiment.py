@@ -140,7 +140,7 @@ def build_master(cfg: RunConfig):
         link=cfg.link,
         control_step=t.control_step,
     )
-    info.update(CONTROLLERS.make(cfg.controller, ctx=ctx) or {})
+    info.update(CONTROLLERS.make(cfg.controller, ctx) or {})
     m.record("plant.q", "plant.position", "plant.heading", "plant.upright")
     m.add_metric("distance", Distance("plant.position"))
     m.add_metric("heading", Heading("plant.heading"))

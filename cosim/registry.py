@@ -1,10 +1,9 @@
 """Name -> entry point registries (the model: Gymnasium's ``register(id, entry_point)``).
 
-A :class:`Registry` (the generic :class:`multibody.Registry`, with lazy entry points and
-deprecated aliases) maps names to entry points: a callable, or a ``"module:attribute"``
-string imported on first use. ``make(name, **kwargs)`` calls the entry point; an unknown name
-is a :class:`~cosim.errors.RegistryError` listing the registered names. Deprecated aliases
-resolve to their new name with a :class:`DeprecationWarning`.
+A :class:`Registry` maps names to entry points: a callable, or a ``"module:attribute"``
+string imported on first use. :meth:`Registry.make` calls the entry point; an unknown name is a
+:class:`~cosim.errors.RegistryError` listing the registered names. Deprecated aliases resolve
+to their new name with a :class:`DeprecationWarning`.
 
 Plugins: :func:`load_plugins` imports modules named in ``LOCO_COSIM_PLUGINS`` (comma
 separated) and every entry point of the group ``loco_cosim.plugins``; a plugin module
@@ -17,9 +16,7 @@ import importlib
 import os
 import warnings
 from collections.abc import Callable, Iterable
-from typing import Any, TypeVar
-
-from multibody import Registry as _BaseRegistry
+from typing import Any, Generic, TypeVar
 
 from .errors import RegistryError
 
@@ -30,8 +27,8 @@ PLUGIN_ENV = "LOCO_COSIM_PLUGINS"
 PLUGIN_GROUP = "loco_cosim.plugins"
 
 
-class Registry(_BaseRegistry[T]):
-    """Entry points by name: :class:`multibody.Registry` with lazy entry points and aliases.
+class Registry(Generic[T]):
+    """Entry points by name.
 
     Parameters
     ----------
@@ -40,8 +37,8 @@ class Registry(_BaseRegistry[T]):
     """
 
     def __init__(self, what: str) -> None:
-        super().__init__(what, RegistryError)
         self.what = what
+        self._entries: dict[str, Callable[..., T] | str] = {}
         self._aliases: dict[str, str] = {}
 
     def register(
@@ -52,33 +49,46 @@ class Registry(_BaseRegistry[T]):
         Raises
         ------
         RegistryError
-            ``name`` is taken (and ``replace`` is False) or not a plain word.
+            ``name`` is taken (and ``replace`` is False) or not a plain identifier.
         """
         if not (isinstance(name, str) and name.replace("_", "").replace("-", "").isalnum()):
             raise RegistryError(f"{self.what} name must be a word like 'sinusoidal': {name!r}")
-        if not replace and name in self._aliases:
+        if not replace and (name in self._entries or name in self._aliases):
             raise RegistryError(f"{self.what} {name!r} is already registered")
         if isinstance(entry_point, str) and ":" not in entry_point:
             raise RegistryError(
                 f"{self.what} {name!r}: entry point {entry_point!r} is not 'module:attribute'"
             )
-        super().register(name, entry_point, replace=replace)
+        self._entries[name] = entry_point
 
     def deprecate(self, alias: str, name: str) -> None:
         """Accept ``alias`` for ``name`` for one release, with a DeprecationWarning."""
         self.canonical(name)
         self._aliases[alias] = name
 
+    def names(self) -> tuple[str, ...]:
+        """Registered names in registration order (aliases left out)."""
+        return tuple(self._entries)
+
     def accepted(self) -> tuple[str, ...]:
         """Registered names and their deprecated aliases (for CLI choices)."""
-        return (*self.names(), *self._aliases)
+        return (*self._entries, *self._aliases)
+
+    def __iter__(self):
+        return iter(self._entries)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def __repr__(self) -> str:
+        return f"Registry({self.what!r}: {', '.join(self.names())})"
 
     def __contains__(self, name: object) -> bool:
-        return super().__contains__(name) or name in self._aliases
+        return name in self._entries or name in self._aliases
 
     def canonical(self, name: str, where: str = "") -> str:
         """The registered name for ``name`` (an alias warns); unknown names raise."""
-        if super().__contains__(name):
+        if name in self._entries:
             return name
         if name in self._aliases:
             new = self._aliases[name]
@@ -91,7 +101,7 @@ class Registry(_BaseRegistry[T]):
             f"{at}unknown {self.what} {name!r}; registered: {', '.join(self.names())}"
         )
 
-    def entry(self, name: str) -> Callable[..., T]:
+    def entry_point(self, name: str) -> Callable[..., T]:
         """The callable registered as ``name`` (a string entry point is imported now)."""
         key = self.canonical(name)
         ep = self._entries[key]
@@ -105,6 +115,10 @@ class Registry(_BaseRegistry[T]):
                 raise RegistryError(f"{self.what} {key!r}: cannot load {ep!r} ({e})") from e
             self._entries[key] = ep = obj
         return ep
+
+    def make(self, name: str, *args: Any, **kwargs: Any) -> T:
+        """Call the entry point of ``name`` with ``args``, ``kwargs``."""
+        return self.entry_point(name)(*args, **kwargs)
 
 
 def load_plugins(modules: Iterable[str] = ()) -> list[str]:

@@ -6,7 +6,6 @@ import json
 import os
 import subprocess
 import sys
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -32,22 +31,21 @@ BUILT_IN = ("cpg", "sinusoidal", "ffc", "tfc", "invsin", "neural")
 def test_registry_make_names_and_errors():
     r: Registry[int] = Registry("thing")
     r.register("double", lambda x: 2 * x)
-    r.register("lazy", "fractions:Fraction")  # a "module:attribute" string, imported on use
+    r.register("lazy", "math:sqrt")  # a "module:attribute" string is imported on first use
     r.deprecate("twice", "double")
     assert r.names() == ("double", "lazy") and "twice" in r and list(r) == ["double", "lazy"]
-    assert r.make("double", x=4) == 8
-    assert r.make("lazy", numerator=3, denominator=6) == Fraction(1, 2)
+    assert r.make("double", 4) == 8 and r.make("lazy", 9.0) == 3.0
     with pytest.warns(DeprecationWarning, match="'twice' is deprecated, use 'double'"):
-        assert r.make("twice", x=1) == 2
+        assert r.make("twice", 1) == 2
     with pytest.raises(RegistryError, match="unknown thing 'triple'; registered: double, lazy"):
-        r.make("triple", x=1)
+        r.make("triple", 1)
     with pytest.raises(RegistryError, match="already registered"):
         r.register("double", abs)
     with pytest.raises(RegistryError, match="not 'module:attribute'"):
         r.register("bad", "math.sqrt")
     r.register("broken", "math:no_such_function")
     with pytest.raises(RegistryError, match="cannot load 'math:no_such_function'"):
-        r.make("broken", x=1)
+        r.make("broken", 1)
 
 
 def test_built_in_controllers_are_registered_under_their_kind():
@@ -83,7 +81,7 @@ def test_unknown_controller_and_policy_errors_list_the_valid_names():
     with pytest.raises(ScenarioError) as info:
         RunConfig(controller="pid")
     assert all(n in str(info.value) for n in BUILT_IN)
-    with pytest.raises(ValueError, match="extrapolate.*hold.*zero"):
+    with pytest.raises(ValueError, match="zero.*hold.*extrapolate"):
         LinkSettings(policy="guess")
     with pytest.raises(ValueError, match="scn.*unknown controller 'pid'; registered: cpg"):
         scenario_from_mapping({"experiment": {"controller": "pid"}}, where="scn")
@@ -114,7 +112,7 @@ def test_a_registered_policy_drives_a_link(make_ramp, make_echo):
         # b steps at t, reads a's value sent at t - 2 ms (100 + t - 2 in ms), halves it
         np.testing.assert_allclose(v[2:, 0], 0.5 * (100 + np.arange(2, 10, 2) - 2))
     finally:
-        POLICIES.unregister("half_test")
+        POLICIES._entries.pop("half_test")
 
 
 def test_a_plugin_controller_runs_from_the_cli_in_process(tmp_path, monkeypatch, capsys):
