@@ -223,7 +223,7 @@ class Link:
         self.lossless = not self.outages and not s.loss and s.burst is None
         self.policy = s.policy
         try:
-            self._present = POLICIES.entry_point(s.policy)
+            self._present = POLICIES.entry(s.policy)
         except RegistryError as e:
             raise LinkSettingsError(f"link {self.src} -> {self.dst}: {e}") from None
         self.reset()

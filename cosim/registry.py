@@ -30,6 +30,10 @@ PLUGIN_GROUP = "loco_cosim.plugins"
 class Registry(Generic[T]):
     """Entry points by name.
 
+    The methods of :class:`multibody.Registry`, plus lazy entry points and deprecated
+    aliases (that one is not reused: importing it imports Exudyn, which ``import cosim``
+    avoids).
+
     Parameters
     ----------
     what
@@ -101,7 +105,11 @@ class Registry(Generic[T]):
             f"{at}unknown {self.what} {name!r}; registered: {', '.join(self.names())}"
         )
 
-    def entry_point(self, name: str) -> Callable[..., T]:
+    def unregister(self, name: str) -> None:
+        """Remove ``name`` (unknown names are an error, listing the valid ones)."""
+        del self._entries[self.canonical(name)]
+
+    def entry(self, name: str) -> Callable[..., T]:
         """The callable registered as ``name`` (a string entry point is imported now)."""
         key = self.canonical(name)
         ep = self._entries[key]
@@ -118,7 +126,7 @@ class Registry(Generic[T]):
 
     def make(self, name: str, *args: Any, **kwargs: Any) -> T:
         """Call the entry point of ``name`` with ``args``, ``kwargs``."""
-        return self.entry_point(name)(*args, **kwargs)
+        return self.entry(name)(*args, **kwargs)
 
 
 def load_plugins(modules: Iterable[str] = ()) -> list[str]:

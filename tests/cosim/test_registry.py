@@ -112,7 +112,7 @@ def test_a_registered_policy_drives_a_link(make_ramp, make_echo):
         # b steps at t, reads a's value sent at t - 2 ms (100 + t - 2 in ms), halves it
         np.testing.assert_allclose(v[2:, 0], 0.5 * (100 + np.arange(2, 10, 2) - 2))
     finally:
-        POLICIES._entries.pop("half_test")
+        POLICIES.unregister("half_test")
 
 
 def test_a_plugin_controller_runs_from_the_cli_in_process(tmp_path, monkeypatch, capsys):
