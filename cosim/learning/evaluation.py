@@ -25,7 +25,8 @@ __all__ = ["GaitEvaluator"]
 class GaitEvaluator:
     """``evaluator(genome) -> fitness`` (m) of a sine-gait genome, one master run each.
 
-    Every evaluation starts from a freshly built robot at rest (the master resets the plant).
+    Every evaluation starts from the robot at rest: the master resets the plant, and a reset
+    robot runs as a freshly built one, to the last bit.
     The gait's set-points at ``t`` drive the plant's step from ``t`` to ``t + step``, with
     amplitudes ramped in over ``ramp`` s.
 
