@@ -122,3 +122,13 @@ def test_moved_modules_keep_working_with_a_deprecation_warning():
         assert any(
             issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught
         ), old
+
+
+@pytest.mark.parametrize("package", COSIM_DRIVERS)
+def test_cosim_driver_packages_declare_their_api(package):
+    import importlib
+
+    mod = importlib.import_module(package)
+    assert mod.__doc__ and mod.__all__
+    for name in mod.__all__:
+        assert getattr(mod, name) is not None, f"{package}.{name}"
