@@ -8,6 +8,7 @@ aliases stay for one release.
 from __future__ import annotations
 
 import importlib
+import runpy
 import sys
 import warnings
 
@@ -34,12 +35,26 @@ def _caller_level() -> int:
     return level
 
 
-def alias(old: str) -> None:
-    """Make module ``old`` (being imported) the module it moved to, with a warning."""
+def alias(old: str, run_name: str | None = None) -> None:
+    """Make module ``old`` (being imported) the module it moved to, with a warning.
+
+    Parameters
+    ----------
+    old
+        The old module path (the shim's ``__spec__.name``).
+    run_name
+        The shim's ``__name__``: ``"__main__"`` under ``python -m <old>``, which then runs
+        the new module as ``python -m <new>`` would.
+    """
     new = MOVED[old]
     warnings.warn(
         f"{old} moved to {new}; import it from there ({old} is removed in the next release)",
         DeprecationWarning,
         stacklevel=_caller_level(),
     )
+    if run_name == "__main__":
+        with warnings.catch_warnings():  # its package imported it already: harmless here
+            warnings.filterwarnings("ignore", "'cosim.", RuntimeWarning)
+            runpy.run_module(new, run_name="__main__", alter_sys=True)
+        return
     sys.modules[old] = importlib.import_module(new)

@@ -132,3 +132,19 @@ def test_cosim_driver_packages_declare_their_api(package):
     assert mod.__doc__ and mod.__all__
     for name in mod.__all__:
         assert getattr(mod, name) is not None, f"{package}.{name}"
+
+
+def test_python_dash_m_on_a_moved_module_still_runs():
+    import subprocess
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, "-W", "always::DeprecationWarning", "-m", "cosim.paper"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "cosim.paper moved to cosim.studies.paper" in proc.stderr
+    assert "RuntimeWarning" not in proc.stderr
