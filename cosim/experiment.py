@@ -13,6 +13,8 @@ from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
 
+import loco_io
+
 from .adapters import RobotPlant
 from .controllers import CONTROLLERS, ControllerContext
 from .errors import RegistryError, ScenarioError
@@ -193,9 +195,10 @@ def _out_folder(cfg: RunConfig) -> Path:
         runs.mkdir(exist_ok=True)
         ignore = runs / ".gitignore"
         if not ignore.exists():  # keep default run folders out of version control
-            ignore.write_text("# written by cosim.run: run outputs are not versioned\n*\n")
+            loco_io.write_text(ignore, "# written by cosim.run: run outputs are not versioned\n*\n")
         folder = runs / datetime.now().strftime("%Y%m%d-%H%M%S-%f")
     folder.mkdir(parents=True, exist_ok=True)
+    loco_io.clean_stale_temporaries(folder)
     return folder
 
 

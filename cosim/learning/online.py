@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
 from oscillators import CpgNetwork, chain
 
 from ..adapters import RobotPlant, distributed_cpg
@@ -216,6 +217,8 @@ class _Log:
         self.path, self.kind, self.meta = path, kind, meta
         self.entries: list[dict] = []
         self.replay: list[dict] = []
+        if path is not None:
+            loco_io.clean_stale_temporaries(path.parent)
         if path is not None and path.exists():
             data = json.loads(path.read_text())
             if data.get("kind") != kind or data.get("meta") != meta:

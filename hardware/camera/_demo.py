@@ -15,6 +15,7 @@ import numpy as np
 from hardware.camera._checkerboard import Checkerboard
 from hardware.camera._model import Camera, Extrinsics, Intrinsics
 from hardware.camera._render import render_checkerboard, render_floor_board
+from loco_io import FILE_MODE
 
 DEMO_INTRINSICS = Intrinsics(
     610.0, 605.0, 322.0, 236.0, (-0.12, 0.04, 0.0008, -0.0006, 0.0), (640, 480)
@@ -89,6 +90,8 @@ def write_demo(folder: str | Path, views: int, seed: int) -> list[str]:
             "floor_board": "9x6, 0.05 m squares, origin 0,0",
         }
         (tmp / "truth.json").write_text(json.dumps(truth, indent=2) + "\n")
+        for written in tmp.iterdir():  # the one mode of every output file, whatever the umask
+            os.chmod(written, FILE_MODE)
         os.chmod(tmp, 0o755)
         os.replace(tmp, folder)
     except BaseException:

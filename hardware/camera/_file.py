@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 from typing import Any
 
 from hardware.camera._calibrate import CalibrationReport, PoseEstimate
 from hardware.camera._model import Camera, Extrinsics, Intrinsics
 from hardware.errors import ConfigError
-from identification._atomic import write_atomic
+from loco_io import write_text
 
 FORMAT = "loco-cosim camera"
 VERSION = 1
@@ -68,18 +67,10 @@ def camera_to_dict(
     return doc
 
 
-FILE_MODE = 0o644  # the mode of every output file of the project (issue 12)
-
-
 def save_camera(path: str | Path, doc: dict[str, Any]) -> Path:
     """Write a camera document atomically, mode 0644 (the one place a camera file is written)."""
     text = json.dumps(doc, indent=2, allow_nan=False) + "\n"
-
-    def write(stream) -> None:
-        os.fchmod(stream.fileno(), FILE_MODE)  # the temporary file is 0600; fix it before rename
-        stream.write(text)
-
-    return write_atomic(path, write)
+    return write_text(path, text)
 
 
 def load_camera(path: str | Path) -> tuple[Intrinsics, Extrinsics | None]:

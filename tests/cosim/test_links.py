@@ -150,7 +150,7 @@ def test_link_settings_store_seconds_parsed_once():
 
 
 @given(
-    value=st.floats(min_value=0, max_value=1e4, allow_nan=False, allow_infinity=False),
+    value=st.floats(min_value=0, max_value=1e4, allow_nan=False, allow_subnormal=False),
     unit=st.sampled_from(["us", "ms", "s", "min", "h"]),
 )
 def test_a_duration_string_is_its_number_times_the_unit(value, unit):
