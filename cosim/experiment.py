@@ -13,32 +13,27 @@ from dataclasses import asdict, dataclass, field
 from datetime import datetime
 from pathlib import Path
 
-import numpy as np
-
 import loco_io
 
-from .adapters import RobotPlant, distributed_cpg
-from .adapters.controller import ControllerComponent
-from .errors import ScenarioError
+from .adapters import RobotPlant
+from .controllers import CONTROLLERS, INITIAL_PHASES, ControllerContext, initial_phases
+from .errors import RegistryError, ScenarioError
 from .gait import Gait, default_gait
 from .links import LinkSettings
 from .master import Master
+from .metrics import Distance, Falls, Heading, Track
 
-__all__ = ["CONTROLLERS", "Outputs", "RunConfig", "Timing", "build_master", "run_experiment"]
-
-CONTROLLERS = ("cpg", "sinusoidal", "fourier", "inverse", "neural")
-INITIAL_PHASES = ("random", "zero")
-
-
-def initial_phases(kind: str, seed: int, n: int) -> np.ndarray:
-    """Initial CPG phases (rad): seeded uniform draws in [0, 2 pi) or all zero.
-
-    The generator is ``numpy.random.default_rng([seed, 7919])``, a stream of its own so that
-    the links' random draws (seeded by ``seed`` alone) do not change with the robot's size.
-    """
-    if kind == "zero":
-        return np.zeros(n)
-    return np.random.default_rng([seed, 7919]).uniform(0.0, 2 * np.pi, n)
+__all__ = [
+    "CONTROLLERS",
+    "INITIAL_PHASES",
+    "Outputs",
+    "RunConfig",
+    "Timing",
+    "build_master",
+    "initial_phases",
+    "preflight",
+    "run_experiment",
+]
 
 
 @dataclass(frozen=True)
@@ -104,8 +99,10 @@ class RunConfig:
     link
         Settings of every link between module controllers.
     controller
-        ``"cpg"`` (distributed, one oscillator per module, coupled over links) or one of the
-        uncoupled/centralised controllers of :mod:`oscillators.controllers`.
+        A name of :data:`cosim.controllers.CONTROLLERS`: ``"cpg"`` (distributed, one
+        oscillator per module, coupled over links) or the ``kind`` of a centralised controller
+        of :mod:`oscillators.controllers` (``sinusoidal``, ``ffc``, ``tfc``, ``invsin``,
+        ``neural``); the old names ``inverse`` and ``fourier`` are deprecated aliases.
     gait
         CPG gait (``None``: the morphology's default); also maps onto the sinusoidal
         controller (A = R, O = X, phi = psi).
@@ -116,7 +113,7 @@ class RunConfig:
     seed
         Master seed (links' random generators, random initial phases).
     initial_phases
-        ``"random"`` (default): the oscillators start from phases drawn uniformly in
+        ``"random"`` (default): the CPG's oscillators start from phases drawn uniformly in
         [0, 2 pi) from a generator seeded by ``seed`` (its own stream, independent of the
         links'), at zero amplitude and offset, so that symmetric bodies do not stay
         synchronised; ``"zero"``: every phase 0 (the behaviour before 0.3).
@@ -137,8 +134,10 @@ class RunConfig:
     outputs: Outputs = field(default_factory=Outputs)
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLERS:
-            raise ScenarioError(f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
+        try:  # a deprecated alias ("inverse") becomes its name ("invsin")
+            object.__setattr__(self, "controller", CONTROLLERS.canonical(self.controller))
+        except RegistryError as e:
+            raise ScenarioError(str(e)) from None
         if self.initial_phases not in INITIAL_PHASES:
             raise ScenarioError(
                 f"initial_phases must be one of {INITIAL_PHASES}, got {self.initial_phases!r}"
@@ -157,28 +156,13 @@ class RunConfig:
         return d
 
 
-def _controller(cfg: RunConfig, names: tuple[str, ...], gait: Gait):
-    from oscillators import controllers as oc
-
-    if cfg.controller == "sinusoidal":
-        c = oc.SinusoidalController(names)
-        params = {"f": gait.frequency}
-        for k, m in enumerate(names):
-            params[f"A[{m}]"] = min(gait.amplitude[k], math.pi / 2)
-            params[f"O[{m}]"] = gait.offset[k]
-            # cos(w t + psi) = sin(w t + psi + pi/2)
-            params[f"phi[{m}]"] = (gait.phase[k] + math.pi / 2) % (2 * math.pi)
-        return c, params
-    cls = {
-        "fourier": oc.FourierController,
-        "inverse": oc.InverseSinusoidalController,
-        "neural": oc.NeuralOscillatorController,
-    }[cfg.controller]
-    return cls(names), None
-
-
 def build_master(cfg: RunConfig):
-    """Master with the controller(s), links and the Exudyn plant; returns ``(master, info)``."""
+    """Master with the controller(s), links, the Exudyn plant and the run's metrics.
+
+    The controller comes from :data:`cosim.controllers.CONTROLLERS`; the metrics
+    ``distance``, ``heading`` and ``falls`` (and what the controller adds, e.g. the CPG's
+    ``phase_lag``) are observed by the master. Returns ``(master, info)``.
+    """
     from multibody import SimSettings, load_morphology
 
     morph = load_morphology(cfg.morphology)
@@ -194,48 +178,25 @@ def build_master(cfg: RunConfig):
         "modules": list(names),
         "edges": [list(e) for e in edges],
     }
-    if cfg.controller == "cpg":
-        net, p = gait.network(nodes, edges)
-        x0 = net.initial_state(
-            phi=initial_phases(cfg.initial_phases, cfg.seed, net.n), r=0.0, x=0.0
-        )
-        cpg = distributed_cpg(net, p, x0, link=cfg.link, step=t.control_step)
-        cpg.add_to(m)
-        cpg.drive(m, "plant.q_ref")
-        m.record(*[f"{n}.pr" for n in names], *[f"{n}.theta" for n in names])
-        psi = dict(zip(nodes, gait.phase, strict=True))
-        info["pairs"] = [(nodes.index(i), nodes.index(j)) for i, j in edges]
-        info["desired_lags"] = [psi[j] - psi[i] for i, j in edges]
-    else:
-        c, params = _controller(cfg, names, gait)
-        m.add(ControllerComponent("controller", c, params, t.control_step))
-        m.connect("controller.u", "plant.q_ref")
-        m.connect("plant.q", "controller.measured")
-        m.record("controller.u")
+    ctx = ControllerContext(
+        master=m,
+        names=tuple(names),
+        nodes=tuple(nodes),
+        edges=tuple(tuple(e) for e in edges),
+        gait=gait,
+        link=cfg.link,
+        control_step=t.control_step,
+        seed=cfg.seed,
+        initial_phases=cfg.initial_phases,
+    )
+    info.update(CONTROLLERS.make(cfg.controller, ctx) or {})
     m.record("plant.q", "plant.position", "plant.heading", "plant.upright")
+    m.add_metric("distance", Distance("plant.position"))
+    m.add_metric("heading", Heading("plant.heading"))
+    m.add_metric("falls", Falls("plant.upright"))
+    m.add_metric("path", Track("plant.position", "plant.heading"))
     info["gait"] = gait.as_dict()
     return m, info
-
-
-def _phase_errors(res, info: dict) -> dict:
-    from oscillators.analysis import locked_pattern, phase_differences, phases_from_states
-
-    names = info["modules"]
-    t = res[f"{names[0]}.pr"][0]
-    phi = np.column_stack([res[f"{n}.pr"][1][:, 0] for n in names])
-    lock = phase_differences(phases_from_states(t, phi), info["pairs"], info["desired_lags"])
-    sel = (t >= lock.window[0]) & (t <= lock.window[1])
-    dev = np.abs(np.angle(np.exp(1j * (lock.differences[sel] - np.asarray(info["desired_lags"])))))
-    pattern = locked_pattern(lock)
-    return {
-        "pairs": [[names[i], names[j]] for i, j in info["pairs"]],
-        "window_s": list(lock.window),
-        "mean_abs_error_rad": float(dev.mean()),
-        "max_abs_error_rad": float(dev.max()),
-        "per_pair_mean_error_rad": np.abs(lock.error).tolist(),
-        "per_pair_sd_rad": lock.circular_sd.tolist(),
-        "pattern": {**pattern.as_dict(), "description": pattern.describe()},
-    }
 
 
 def _link_totals(links: dict) -> dict:
@@ -247,27 +208,31 @@ def _link_totals(links: dict) -> dict:
     return tot
 
 
-def summarise(res, info: dict, cfg: RunConfig, wall: float) -> dict:
-    """Distance (m), speed (cm/s), phase-lag errors (rad), link statistics, timing."""
-    from .trajectory import path_metrics
+def summarise(master: Master, res, info: dict, cfg: RunConfig, wall: float) -> dict:
+    """Distance (m), speed (cm/s), phase-lag errors (rad), link statistics, timing.
 
-    t, pos = res["plant.position"]
-    d = pos[-1, :2] - pos[0, :2]
-    dist = float(np.hypot(*d))
-    path = path_metrics(t, pos, res["plant.heading"][1][:, 0])
+    The figures are the values of the master's metrics (:mod:`cosim.metrics`).
+    """
+    values = master.metric_values()
+    dist = values["distance"]
+    falls = master.metric("falls")
     out = {
         "distance_m": dist,
         "speed_cm_s": 100 * dist / cfg.duration,
-        "path": path.as_dict(),
-        "final_position_m": pos[-1].tolist(),
-        "upright_at_end": bool(res["plant.upright"][1][-1, 0] > 0.5),
+        "path": values["path"],
+        "final_position_m": master.metric("distance").p1.tolist(),
+        "final_heading_rad": values["heading"],
+        "upright_at_end": falls.upright,
+        "falls": values["falls"],
         "wall_time_s": wall,
         "real_time_factor": cfg.duration / wall if wall > 0 else math.inf,
         "links": _link_totals(res.links),
         "links_per_edge": {k: v for k, v in res.links.items() if k.split("->")[0].endswith(".pr")},
     }
-    if cfg.controller == "cpg":
-        out["phase_lag"] = _phase_errors(res, info)
+    if "phase_lag" in values:
+        names = info["modules"]
+        pairs = {"pairs": [[names[i], names[j]] for i, j in info["pairs"]]}
+        out["phase_lag"] = pairs | values["phase_lag"]
     return out
 
 
@@ -281,13 +246,10 @@ def preflight(cfg: RunConfig) -> None:
         folder that cannot be created or written (a path through a file, an existing file, a
         read-only place).
     """
-    from .durations import parse_duration
-
-    delay = parse_duration(cfg.link.delay, "link delay")
-    if delay >= cfg.duration:
+    if cfg.link.delay >= cfg.duration:
         raise ScenarioError(
-            f"link delay {delay:g} s is not shorter than the run ({cfg.duration:g} s): no "
-            f"message would arrive; shorten the delay or lengthen --duration"
+            f"link delay {cfg.link.delay:g} s is not shorter than the run ({cfg.duration:g} s): "
+            f"no message would arrive; shorten the delay or lengthen --duration"
         )
     if cfg.outputs.write and cfg.outputs.folder is not None:
         try:
@@ -352,7 +314,7 @@ def run_experiment(cfg: RunConfig, progress: bool | None = None) -> dict:
     try:
         res = m.run(cfg.duration, progress=cfg.duration > 5 if progress is None else progress)
     except BaseException:
-        if created and folder is not None and not any(folder.iterdir()):
+        if created and not any(folder.iterdir()):
             folder.rmdir()  # nothing was written: leave no empty folder behind
         m.close()
         raise
@@ -360,7 +322,7 @@ def run_experiment(cfg: RunConfig, progress: bool | None = None) -> dict:
     summary = {
         "settings": cfg.as_dict(),
         "info": info,
-        "results": summarise(res, info, cfg, wall),
+        "results": summarise(m, res, info, cfg, wall),
         "files": {},
     }
     plant_sim = getattr(m.components.get("plant"), "sim", None)
