@@ -1,7 +1,10 @@
 """Paper Fig. 8: cycles to converge vs communication step (1..30 integration steps).
 
-Five random starts per point, policies "zero" (coupling only at message instants) and
-"hold" (last message held), the 5-oscillator chain alone and with the YaMoR snake body in
+The figure's system: the paper's test chain with an oscillation period of 2 s (omega = pi
+rad/s; the caption), integration step 10 ms, five random starts per point (mean and SD);
+policies "zero" (option 1: coupling only at message instants, the paper's Fig. 8) and "hold"
+(option 2: last message held, "data not shown" in the paper), the 5-oscillator chain alone
+and with the YaMoR snake body in
 the loop (phases from the measured joint angles; converged once the oscillators are and the
 joint lags stay within 0.1 rad of the lags the body settles to). Writes
 fig8_convergence.png, .json, .csv into the output folder.
@@ -19,7 +22,8 @@ from _common import cli, save_csv, save_figure, save_json
 
 from cosim.studies.paper import ChainSetup, convergence_trial
 
-POLICIES = ("zero", "hold")
+POLICIES = ("zero", "hold")  # the paper's option 1 (its Fig. 8) and option 2
+FIG8_OMEGA = np.pi  # rad/s: the figure's 2 s period
 
 
 def plan(short: bool) -> dict:
@@ -33,7 +37,8 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     """Run the sweep, write CSV/JSON/PNG into ``out_dir``; return the JSON summary."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    setup = ChainSetup()
+    # Fig. 8 is 'a system with an oscillation period of 2 s' (caption): omega = pi rad/s
+    setup = ChainSetup(omega=FIG8_OMEGA)
     p = plan(short)
     rows = []
     for system in ("chain", "snake"):

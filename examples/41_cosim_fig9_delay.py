@@ -1,7 +1,9 @@
 """Paper Fig. 9: mean and max phase-lag error after 50 s vs link delay (0..300 ms).
 
-Communication step 50 ms; policies hold (the paper's), zero and extrapolate; the
-5-oscillator chain alone (5 random starts) and with the YaMoR snake body in the loop
+Integration step 10 ms, communication step 50 ms, delays 0-300 ms (paper 5.1.2); policies
+zero (the paper's option 1, used for its Fig. 9), hold (option 2) and extrapolate (option 3,
+untested in the paper); the 5-oscillator chain alone (5 random starts, mean and SD) and with
+the YaMoR snake body in the loop
 (joint phases from peaks; the error is against the same body, start and duration with a
 message every step and no delay). Writes fig9_delay.png, .json, .csv into the output folder.
 
@@ -17,7 +19,7 @@ from _common import cli, save_csv, save_figure, save_json
 
 from cosim.studies.paper import ChainSetup, body_reference_lags, delay_trial
 
-POLICIES = ("hold", "zero", "extrapolate")
+POLICIES = ("zero", "hold", "extrapolate")
 COMM_PERIOD = 0.05
 
 

@@ -281,7 +281,7 @@ def _tail_lags(setup: ChainSetup, ph: PhaseData, window: float) -> np.ndarray:
 def delay_trial(
     setup: ChainSetup,
     delay: float,
-    policy: str = "hold",
+    policy: str = "zero",
     comm_period: float = 0.05,
     seed: int = 0,
     duration: float = 50.0,
