@@ -12,12 +12,14 @@ The cache folder is ``$LOCO_COSIM_CACHE`` if set, else ``~/.cache/loco-cosim/cas
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import shutil
 import subprocess
 import tempfile
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -33,6 +35,9 @@ __all__ = [
     "compile_function",
     "compile_loop",
     "find_compiler",
+    "compiler_or_none",
+    "library_path",
+    "native_target",
 ]
 
 _COMPILERS = ("gcc", "cc", "clang")
@@ -51,7 +56,11 @@ class CompileOptions:
         ``-fno-semantic-interposition`` lets gcc inline CasADi's helper functions
         (``casadi_fmax``, ``casadi_copy``, ...) inside the shared library instead of calling
         them through the PLT (measured ~1.2x on the 5-oscillator chain, 1.3-1.8x on controller
-        population blocks).
+        population blocks). ``-ffp-contract=off`` keeps gcc from fusing ``a * b + c`` into
+        one FMA instruction where the hardware has it (gcc's default in GNU C): the result
+        then follows the generated C to the last bit, on every x86-64 whether it has FMA or
+        not, and the population kernels (:mod:`oscillators.population`) reproduce the
+        scalar path exactly.
     fallback
         ``"error"`` (default) raises :class:`CompilerNotFoundError` when no compiler exists;
         ``"vm"`` returns the function to run in CasADi's virtual machine instead. The
@@ -66,6 +75,7 @@ class CompileOptions:
         "-march=native",
         "-fno-math-errno",
         "-fno-semantic-interposition",
+        "-ffp-contract=off",
     )
     fallback: str = "error"
     cache: Path | None = None
@@ -282,6 +292,11 @@ CASADI_SYMBOL_EXPORT int {name}_work(casadi_int* sz_arg, casadi_int* sz_res, cas
     return "\n".join(lines)
 
 
+def compiler_or_none(options: CompileOptions) -> str | None:
+    """The compiler of ``options``; ``None`` only under ``fallback="vm"`` (else raises)."""
+    return _compiler_or_none(options)
+
+
 def _compiler_or_none(options: CompileOptions) -> str | None:
     compiler = find_compiler(options.compiler)
     if compiler is None and options.fallback != "vm":
@@ -293,26 +308,82 @@ def _compiler_or_none(options: CompileOptions) -> str | None:
     return compiler
 
 
+@functools.lru_cache(maxsize=8)
+def native_target(compiler: str) -> str:
+    """What ``-march=native`` means for ``compiler`` on this machine (part of the cache key).
+
+    A cache folder shared between machines of different kinds (CI runners, a network home)
+    must never hand a library built for one CPU to another (illegal instruction): the
+    target ``-march``/``-mtune`` gcc resolves for ``native`` plus the CPU flags of
+    ``/proc/cpuinfo`` are hashed with the source. Empty when the compiler cannot tell.
+    """
+    parts = []
+    try:
+        proc = subprocess.run(
+            [compiler, "-march=native", "-Q", "--help=target"],
+            capture_output=True,
+            text=True,
+            timeout=30,
+        )
+        parts += [
+            line.split()[-1]
+            for line in proc.stdout.splitlines()
+            if line.strip().startswith(("-march=", "-mtune="))
+        ]
+    except (OSError, subprocess.SubprocessError):  # pragma: no cover - exotic compilers
+        pass
+    try:
+        with open("/proc/cpuinfo") as fh:
+            flags = next((ln for ln in fh if ln.startswith("flags")), "")
+        parts.append(hashlib.sha256(flags.encode()).hexdigest()[:12])
+    except OSError:  # pragma: no cover - not Linux
+        pass
+    return " ".join(parts)
+
+
+def _key(src: str, compiler: str, flags: Sequence[str], link: Sequence[str]) -> str:
+    native = native_target(compiler) if "-march=native" in flags else ""
+    key_text = "\n".join([src, compiler, *flags, *link, ca.__version__, native])
+    return hashlib.sha256(key_text.encode()).hexdigest()[:24]
+
+
 def _load(name: str, src: str, compiler: str, options: CompileOptions) -> ca.Function:
-    key_text = "\n".join([src, compiler, *options.flags, *options.extra_link, ca.__version__])
-    key = hashlib.sha256(key_text.encode()).hexdigest()[:24]
-    folder = cache_dir(options)
-    lib = folder / f"{name}_{key}.so"
-    if not lib.exists():
-        _build(src, lib, compiler, options)
+    lib = library_path(name, src, compiler, options)
     return ca.external(name, str(lib))
 
 
-def _build(src: str, lib: Path, compiler: str, options: CompileOptions) -> None:
+def library_path(
+    name: str,
+    src: str,
+    compiler: str,
+    options: CompileOptions,
+    extra_flags: Sequence[str] = (),
+    extra_link: Sequence[str] = (),
+) -> Path:
+    """Build C source ``src`` into a shared library in the cache (or reuse it); its path.
+
+    The key hashes the source, compiler, every flag, the CasADi version and, under
+    ``-march=native``, :func:`native_target`.
+    """
+    flags = (*options.flags, *extra_flags)
+    link = (*options.extra_link, *extra_link)
+    lib = cache_dir(options) / f"{name}_{_key(src, compiler, flags, link)}.so"
+    if not lib.exists():
+        _build(src, lib, compiler, flags, link)
+    return lib
+
+
+def _build(
+    src: str, lib: Path, compiler: str, flags: Sequence[str], link: Sequence[str]
+) -> None:
     folder = lib.parent
     with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
         c_file = Path(tmp) / "f.c"
         c_file.write_text(src)
         out = Path(tmp) / "f.so"
-        cmd = [compiler, *options.flags, "-shared", "-fPIC", str(c_file), "-o", str(out)]
-        cmd += list(options.extra_link)
+        cmd = [compiler, *flags, "-shared", "-fPIC", str(c_file), "-o", str(out), *link]
         proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode != 0 and "-march=native" in options.flags:
+        if proc.returncode != 0 and "-march=native" in flags:
             # Some compilers/targets reject -march=native; retry portable.
             cmd = [c for c in cmd if c != "-march=native"]
             proc = subprocess.run(cmd, capture_output=True, text=True)

@@ -116,6 +116,17 @@ class Controller:
         """Controller state at ``t = 0`` given the internal vector ``q``."""
         return np.zeros(self.n_state)
 
+    def initial_states(self, qs: np.ndarray) -> np.ndarray:
+        """Controller states at ``t = 0`` of a population, shape ``(M, n_state)``.
+
+        ``qs`` holds one internal vector per row. Without an :meth:`initial_state` of its
+        own a controller starts at 0 (no Python loop over the members).
+        """
+        qs = np.atleast_2d(qs)
+        if type(self).initial_state is Controller.initial_state:
+            return np.zeros((qs.shape[0], self.n_state))
+        return np.stack([self.initial_state(q) for q in qs]).reshape(qs.shape[0], self.n_state)
+
     def _n_internal(self) -> int:
         return len(self.layout)
 
@@ -240,14 +251,29 @@ class Controller:
         limits: ServoLimits | None = None,
         plant: ServoLag | None = None,
         chunk: int = 100,
-        threads: int = 1,
+        threads: int | None = None,
+        engine: str = "population",
+        options=None,
+        measured: bool = True,
     ):
         """Batch evaluation of a population in closed loop with a servo lag (compiled).
 
-        See :func:`oscillators.controllers.batch.simulate_population`.
+        ``engine="population"`` (default) runs the population-major SIMD kernel,
+        ``"casadi"`` the scalar compiled block per member. See
+        :func:`oscillators.controllers.batch.simulate_population`.
         """
         from .batch import simulate_population
 
         return simulate_population(
-            self, params, n_steps, dt, limits or ServoLimits(), plant or ServoLag(), chunk, threads
+            self,
+            params,
+            n_steps,
+            dt,
+            limits or ServoLimits(),
+            plant or ServoLag(),
+            chunk,
+            threads,
+            engine,
+            options,
+            measured,
         )

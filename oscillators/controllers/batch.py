@@ -16,10 +16,11 @@ import casadi as ca
 import numpy as np
 
 from ..compile import BufferedCall, compile_loop
+from ..population import PopulationKernel, PopulationOptions
 from .errors import ControllerParameterError
 from .servo import ServoLag, ServoLimits
 
-__all__ = ["BatchResult", "simulate_population"]
+__all__ = ["ENGINES", "BatchResult", "closed_loop_step", "simulate_population"]
 
 
 @dataclass
@@ -34,37 +35,73 @@ class BatchResult:
     setpoints
         Safe commands (rad), shape ``(M, n_steps, N)``.
     measured
-        Plant (servo lag) positions fed to the controller (rad), shape ``(M, n_steps, N)``.
+        Plant (servo lag) positions fed to the controller (rad), shape ``(M, n_steps, N)``;
+        ``None`` when not asked for.
     """
 
     t: np.ndarray
     setpoints: np.ndarray
-    measured: np.ndarray
+    measured: np.ndarray | None
     meta: dict = field(default_factory=dict)
 
 
-def _block(controller, n: int) -> ca.Function:
-    """Compiled ``(w0, q, t (1 x n), dt, lim, a) -> (w_end, U, Y)``: ``n`` steps, ``w = [z, y]``."""
+def closed_loop_step(controller, step_time: bool = False) -> ca.Function:
+    """One step of ``[controller step; servo lag]``: ``(w, q, t, dt, lim, a) -> (w_next, U, Y)``.
+
+    ``w = [z, y]`` (controller state with the previous command, then the lag's position).
+    With ``step_time`` the third input is the step number ``k`` and ``t = k dt`` inside the
+    step (the same rounding as ``k * dt`` in numpy).
+    """
     step = controller.step_function
     nz, nm = step.size1_in(0), controller.n_modules
     w = ca.SX.sym("w", nz + nm)
     q = ca.SX.sym("q", step.size1_in(1))
-    t, dt, a = ca.SX.sym("t"), ca.SX.sym("dt"), ca.SX.sym("a")
+    t, dt, a = ca.SX.sym("k" if step_time else "t"), ca.SX.sym("dt"), ca.SX.sym("a")
     lim = ca.SX.sym("lim", 2 * nm + 1)
     z, y = w[:nz], w[nz:]
-    z_next, u = step(z, q, t, dt, y, lim)
+    z_next, u = step(z, q, t * dt if step_time else t, dt, y, lim)
     # servo lag, exact ZOH: y+ = u + (y - u) a,  a = exp(-dt/tau); the decaying error is
     # flushed to 0 below 1e-280 rad so it never runs through (slow) subnormal numbers
     err = (y - u) * a
     y_next = u + ca.if_else(ca.fabs(err) < 1e-280, 0, err)
-    one = ca.Function(
+    return ca.Function(
         "one",
         [w, q, t, dt, lim, a],
         [ca.vertcat(z_next, y_next), u, y],
-        ["w0", "q", "t", "dt", "lim", "a"],
+        ["w0", "q", "k" if step_time else "t", "dt", "lim", "a"],
         ["w_end", "U", "Y"],
     )
+
+
+def _block(controller, n: int) -> ca.Function:
+    """Compiled ``(w0, q, t (1 x n), dt, lim, a) -> (w_end, U, Y)``: ``n`` steps, ``w = [z, y]``."""
+    one = closed_loop_step(controller)
+    nm = controller.n_modules
     return compile_loop(one, n, f"{controller.kind}_{nm}_blk{n}", (2,), controller.options)
+
+
+def population_kernels(controller, options: PopulationOptions) -> tuple[PopulationKernel, ...]:
+    """``(prepare, step)`` population kernels of ``controller`` (cached on it per options)."""
+    cache = controller.__dict__.setdefault("_population_cache", {})
+    key = ("kernels", options)
+    if key not in cache:
+        nm = controller.n_modules
+        tag = f"{controller.kind}_{nm}_{options.math}"
+        prep = controller.prepare_function
+        prep = prep if prep.is_a("SXFunction") else prep.expand()
+        p = ca.SX.sym("p", prep.nnz_in(0))
+        none = ca.SX.sym("none", 0)
+        prep_step = ca.Function("prep", [none, p], [none, prep(p)], ["x", "p"], ["x_next", "q"])
+        cache[key] = (
+            PopulationKernel(prep_step, f"{tag}_prep", ("member",), options),
+            PopulationKernel(
+                closed_loop_step(controller, step_time=True),
+                f"{tag}_pop",
+                ("member", "step", "shared", "shared", "shared"),
+                options,
+            ),
+        )
+    return cache[key]
 
 
 def population_function(controller, n: int, m: int, threads: int = 1) -> ca.Function:
@@ -85,6 +122,9 @@ def population_function(controller, n: int, m: int, threads: int = 1) -> ca.Func
     return cache[key]
 
 
+ENGINES = ("population", "casadi")
+
+
 def simulate_population(
     controller,
     params: np.ndarray,
@@ -93,7 +133,10 @@ def simulate_population(
     limits: ServoLimits | None = None,
     plant: ServoLag | None = None,
     chunk: int = 100,
-    threads: int = 1,
+    threads: int | None = None,
+    engine: str = "population",
+    options: PopulationOptions | None = None,
+    measured: bool = True,
 ) -> BatchResult:
     """Run every parameter set of ``params`` for ``n_steps`` control steps.
 
@@ -104,7 +147,8 @@ def simulate_population(
     params
         Population, shape ``(M, n_params)`` (or one vector).
     n_steps
-        Control steps per member; a multiple of ``chunk`` when longer than it.
+        Control steps per member (``engine="casadi"``: a multiple of ``chunk`` when
+        longer than it).
     dt
         Control step (s).
     limits
@@ -112,23 +156,52 @@ def simulate_population(
     plant
         The stand-in body (a first-order servo lag); ``ServoLag(0)`` is ideal tracking.
     chunk
-        Steps per compiled block.
+        Steps per compiled block (``engine="casadi"`` only).
     threads
-        Threads of CasADi's map.
+        ``"population"``: threads of the kernel (``None``: all cores from
+        ``options.thread_threshold`` members on); ``"casadi"``: threads of CasADi's map
+        (``None``: 1).
+    engine
+        ``"population"`` (default): the population-major SIMD kernel of
+        :mod:`oscillators.population` (prepare and steps); ``"casadi"``: the scalar compiled
+        block mapped member by member (the reference the kernel is tested against).
+    options
+        Math, threads and compiler of the population kernel (default
+        ``PopulationOptions(math="simd", compile=controller.options)``).
+    measured
+        Also return the plant positions (``False``: ``BatchResult.measured`` is ``None``,
+        which halves the memory written by the population engine).
     """
     limits = limits or ServoLimits()
     plant = plant or ServoLag()
+    if engine not in ENGINES:
+        raise ControllerParameterError(f"engine must be one of {ENGINES}, got {engine!r}")
     ps = controller.layout.validate_batch(params)
     m, nm = ps.shape[0], controller.n_modules
     if n_steps < 1:
         raise ControllerParameterError(f"n_steps must be >= 1, got {n_steps}")
+    if engine == "population":
+        opts = options or PopulationOptions(compile=controller.options)
+        prep, kern = population_kernels(controller, opts)
+        _, (qs,) = prep.run(np.zeros((m, 0)), [ps], 1, threads=threads)
+        qs = qs[:, 0, :]
+        z0 = controller.initial_states(qs)
+        w0 = np.hstack([z0, np.zeros((m, 2 * nm))])  # [x, u_prev = 0, y = 0]
+        shared = [None, [dt], limits.vector(nm), [plant.decay(dt)]]
+        _, (u_out, y_out) = kern.run(
+            w0, [qs, *shared], n_steps, outputs=(True, measured), threads=threads
+        )
+        t = np.arange(n_steps) * dt
+        meta = {"dt": dt, "plant_tau": plant.tau, "engine": engine, "math": opts.math}
+        return BatchResult(t, u_out, y_out, meta=meta)
+    threads = 1 if threads is None else threads
     n = min(chunk, n_steps)
     if n_steps % n:
         raise ControllerParameterError(f"n_steps ({n_steps}) must be a multiple of chunk ({n})")
     prep = controller.compiled_prepare.map(m)
     qs = np.asarray(prep(ps.T))
-    z0 = np.column_stack([controller.initial_z(qs[:, k]) for k in range(m)])
-    w = np.vstack([z0, np.zeros((nm, m))])
+    z0 = controller.initial_states(qs.T).T
+    w = np.vstack([z0, np.zeros((2 * nm, m))])  # [x, u_prev = 0, y = 0]
     call = BufferedCall(population_function(controller, n, m, threads))
     w_in, q_in, t_in, dt_in, lim_in, a_in = call.inputs
     q_in[:] = qs.ravel(order="F")
@@ -145,4 +218,5 @@ def simulate_population(
         u_out[:, k0 : k0 + n] = call.outputs[1].reshape(m, n, nm)
         y_out[:, k0 : k0 + n] = call.outputs[2].reshape(m, n, nm)
     t = np.arange(n_steps) * dt
-    return BatchResult(t, u_out, y_out, meta={"dt": dt, "plant_tau": plant.tau})
+    meta = {"dt": dt, "plant_tau": plant.tau, "engine": engine}
+    return BatchResult(t, u_out, y_out if measured else None, meta=meta)

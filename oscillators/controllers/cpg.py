@@ -105,3 +105,7 @@ class CpgController(Controller):
     def initial_state(self, q: np.ndarray) -> np.ndarray:
         """All phases, amplitudes and offsets 0 (theta starts at 0 and grows smoothly)."""
         return np.zeros(self.n_state)
+
+    def initial_states(self, qs: np.ndarray) -> np.ndarray:
+        """All zero, one row per member (see :meth:`initial_state`)."""
+        return np.zeros((np.atleast_2d(qs).shape[0], self.n_state))

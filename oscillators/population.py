@@ -1,0 +1,557 @@
+"""Population-major compiled loops: one step function run over many parameter sets in SIMD.
+
+CasADi's code generator writes a step for *one* parameter set; mapped over a population
+it calls that step member by member, and every ``sin``/``exp`` is one scalar libm call.
+:class:`PopulationKernel` instead generates C from the step's SX expression graph itself
+with the population as the *inner* loop: every value of the step becomes a local variable
+of a loop over a block of ``block`` members whose states live in structure-of-arrays
+order (``x[i][j]``: state ``i`` of member ``j``), so gcc vectorises the whole step (4
+members per AVX2 instruction). Around it: the loop over steps, then the loop over blocks,
+split over threads (POSIX threads, whole blocks per thread, so a member's arithmetic never
+depends on the thread count).
+
+Math (``PopulationOptions.math``):
+
+``"simd"`` (default)
+    ``sin``, ``cos``, ``exp`` from :mod:`oscillators.simd_math` (own branch-free
+    polynomials, error bound stated and tested there); other transcendental functions
+    (``asin``, ``tanh``, ...) from glibc's vector library libmvec where the toolchain has
+    it (else scalar libm).
+``"libmvec"``
+    Every transcendental function from libmvec (glibc >= 2.22; ``asin`` & co. >= 2.35),
+    whose documented error is a few units in the last place.
+``"libm"``
+    Scalar libm calls, the same functions as the scalar compiled path: results equal it to
+    rounding (1e-12 relative, tested). Loops with such calls do not vectorise; steps
+    without transcendental functions (the walking waveform) still do.
+
+No flag that changes rounding is used: ``-fno-trapping-math`` (needed so gcc turns the
+step's selects into vector blends) and ``-fno-math-errno`` only tell the compiler that no
+one inspects floating-point exceptions or ``errno``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import math
+import os
+import subprocess
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from . import simd_math
+from .compile import CompileOptions, compiler_or_none, library_path
+from .errors import CompilationError, ParameterError
+
+__all__ = [
+    "MATHS",
+    "PopulationKernel",
+    "PopulationOptions",
+    "available_cores",
+    "has_libmvec",
+]
+
+MATHS = ("simd", "libmvec", "libm")
+#: Bytes of one block's working set (states, member inputs, outputs): half an L1 cache.
+_BLOCK_BYTES = 16384
+_MAX_THREADS = 64
+_FLAGS = ("-fno-trapping-math", "-pthread")
+
+
+def available_cores() -> int:
+    """CPU cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+@dataclass(frozen=True)
+class PopulationOptions:
+    """How a population kernel is generated, compiled and run.
+
+    Parameters
+    ----------
+    math
+        ``"simd"``, ``"libmvec"`` or ``"libm"`` (see the module docstring).
+    threads
+        Threads per call; ``None`` uses every available core for populations of at least
+        ``thread_threshold`` members and one thread below.
+    thread_threshold
+        Smallest population split over threads under ``threads=None``. Thread start-up
+        costs ~50-100 us; 64 members of the 4-module controllers over 10 s take ~0.5-2 ms,
+        so two threads pay from about 64 members (measured, ``docs/notes``).
+    block
+        Members per inner (vectorised) loop, a multiple of 8; ``None`` picks the largest
+        (up to 64) whose states, member inputs and outputs fit in 16 KB, half a level-1
+        data cache: the walking waveform (150 member inputs) ran 4x slower with 32
+        members per block than with 8 or 16.
+    compile
+        Compiler, flags and cache (``None``: :class:`~oscillators.CompileOptions()`).
+    """
+
+    math: str = "simd"
+    threads: int | None = None
+    thread_threshold: int = 64
+    block: int | None = None
+    compile: CompileOptions | None = None
+
+    def __post_init__(self) -> None:
+        if self.math not in MATHS:
+            raise ParameterError(f"PopulationOptions.math must be one of {MATHS}, got {self.math!r}")
+        if self.threads is not None and not 1 <= self.threads <= _MAX_THREADS:
+            raise ParameterError(
+                f"PopulationOptions.threads must be None or 1..{_MAX_THREADS}, got {self.threads}"
+            )
+        if self.block is not None and (self.block < 8 or self.block % 8):
+            raise ParameterError(
+                f"PopulationOptions.block must be a multiple of 8, got {self.block}"
+            )
+        if self.thread_threshold < 1:
+            raise ParameterError(
+                f"PopulationOptions.thread_threshold must be >= 1, got {self.thread_threshold}"
+            )
+
+    def threads_for(self, m: int) -> int:
+        """Threads used for a population of ``m`` members."""
+        if self.threads is not None:
+            return self.threads
+        return available_cores() if m >= self.thread_threshold else 1
+
+
+# ---------------------------------------------------------------------------- code generation
+_OPS: dict[int, str] = {
+    ca.OP_ASSIGN: "{0}",
+    ca.OP_ADD: "({0} + {1})",
+    ca.OP_SUB: "({0} - {1})",
+    ca.OP_MUL: "({0} * {1})",
+    ca.OP_DIV: "({0} / {1})",
+    ca.OP_NEG: "(-{0})",
+    ca.OP_TWICE: "(2. * {0})",
+    ca.OP_SQ: "({0} * {0})",
+    ca.OP_INV: "(1. / {0})",
+    ca.OP_SQRT: "sqrt({0})",
+    ca.OP_FABS: "fabs({0})",
+    ca.OP_FLOOR: "floor({0})",
+    ca.OP_CEIL: "ceil({0})",
+    ca.OP_COPYSIGN: "copysign({0}, {1})",
+    ca.OP_FMIN: "ls_fmin({0}, {1})",
+    ca.OP_FMAX: "ls_fmax({0}, {1})",
+    ca.OP_LT: "({0} < {1} ? 1. : 0.)",
+    ca.OP_LE: "({0} <= {1} ? 1. : 0.)",
+    ca.OP_EQ: "({0} == {1} ? 1. : 0.)",
+    ca.OP_NE: "({0} != {1} ? 1. : 0.)",
+    ca.OP_NOT: "({0} == 0. ? 1. : 0.)",
+    ca.OP_AND: "((({0} != 0.) & ({1} != 0.)) ? 1. : 0.)",
+    ca.OP_OR: "((({0} != 0.) | ({1} != 0.)) ? 1. : 0.)",
+    ca.OP_IF_ELSE_ZERO: "({0} != 0. ? {1} : 0.)",
+    ca.OP_SIGN: "({0} < 0. ? -1. : ({0} > 0. ? 1. : {0}))",
+    ca.OP_POW: "pow({0}, {1})",
+    ca.OP_CONSTPOW: "pow({0}, {1})",
+    ca.OP_FMOD: "fmod({0}, {1})",
+    ca.OP_ATAN2: "atan2({0}, {1})",
+    ca.OP_HYPOT: "hypot({0}, {1})",
+}
+#: Transcendental functions of one argument: CasADi op -> libm name.
+_FUNCS: dict[int, str] = {
+    ca.OP_SIN: "sin",
+    ca.OP_COS: "cos",
+    ca.OP_TAN: "tan",
+    ca.OP_EXP: "exp",
+    ca.OP_LOG: "log",
+    ca.OP_ASIN: "asin",
+    ca.OP_ACOS: "acos",
+    ca.OP_ATAN: "atan",
+    ca.OP_SINH: "sinh",
+    ca.OP_COSH: "cosh",
+    ca.OP_TANH: "tanh",
+    ca.OP_ASINH: "asinh",
+    ca.OP_ACOSH: "acosh",
+    ca.OP_ATANH: "atanh",
+    ca.OP_ERF: "erf",
+    ca.OP_LOG1P: "log1p",
+    ca.OP_EXPM1: "expm1",
+}
+_OWN = {"sin": "ls_sin", "cos": "ls_cos", "exp": "ls_exp"}
+#: libmvec's double-precision functions (glibc 2.22: the first four; 2.35: the rest).
+_LIBMVEC = (
+    "sin", "cos", "exp", "log", "pow", "tan", "asin", "acos", "atan", "sinh", "cosh",
+    "tanh", "asinh", "acosh", "atanh", "erf", "log1p", "expm1", "atan2", "hypot",
+)  # fmt: skip
+
+
+def _literal(v: float) -> str:
+    if math.isnan(v):
+        return "__builtin_nan(\"\")"
+    if math.isinf(v):
+        return "__builtin_inf()" if v > 0 else "(-__builtin_inf())"
+    return float.hex(float(v))
+
+
+@functools.lru_cache(maxsize=8)
+def has_libmvec(compiler: str) -> bool:
+    """Whether ``compiler`` links a loop vectorised through glibc's libmvec here."""
+    src = (
+        "#include <math.h>\n"
+        '__attribute__((simd("notinbranch"))) double asin(double);\n'
+        "void f(long n, const double* restrict x, double* restrict y) {\n"
+        "  for (long i = 0; i < n; ++i) y[i] = asin(x[i]);\n}\n"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        c, so = Path(tmp) / "t.c", Path(tmp) / "t.so"
+        c.write_text(src)
+        cmd = [compiler, "-O3", "-march=native", "-fno-math-errno", "-shared", "-fPIC"]
+        proc = subprocess.run([*cmd, str(c), "-o", str(so), "-lmvec", "-lm"], capture_output=True)
+        if proc.returncode != 0:
+            return False
+        try:
+            ctypes.CDLL(str(so))
+        except OSError:  # pragma: no cover - linked but not loadable
+            return False
+    return True
+
+
+def _math_prelude(math_mode: str, used: set[str], libmvec: bool) -> str:
+    lines = ["#include <math.h>", "#include <pthread.h>", "#include <string.h>"]
+    lines.append(simd_math.c_source())
+    if libmvec and math_mode != "libm":
+        for name in sorted(used):
+            if name in _LIBMVEC and not (math_mode == "simd" and name in _OWN):
+                nargs = 2 if name in ("pow", "atan2", "hypot") else 1
+                args = ", ".join(["double"] * nargs)
+                lines.append(f'__attribute__((simd("notinbranch"))) double {name}({args});')
+    return "\n".join(lines)
+
+
+def _funcname(name: str, math_mode: str) -> str:
+    return _OWN[name] if (math_mode == "simd" and name in _OWN) else name
+
+
+def _body(f: ca.Function, kinds: Sequence[str], math_mode: str) -> tuple[list[str], set[str]]:
+    """C statements of one lane of ``f`` (SSA), reading inputs by kind, writing outputs."""
+    cur: dict[int, str] = {}
+    loads: list[str] = []
+    code: list[str] = []
+    stores: list[str] = []
+    used: set[str] = set()
+    for k in range(f.n_instructions()):
+        op = f.instruction_id(k)
+        ins = f.instruction_input(k)
+        outs = f.instruction_output(k)
+        if op == ca.OP_INPUT:
+            i, nz = ins
+            kind = kinds[i]
+            if kind == "state":
+                src = f"xs[{nz}][j]"
+            elif kind == "member":
+                src = f"m{i}[{nz} * mp + j]"
+            elif kind == "shared":
+                src = f"s{i}_{nz}"
+            else:  # step index
+                src = "kk"
+            loads.append(f"const double v{k} = {src};")
+            cur[outs[0]] = f"v{k}"
+            continue
+        if op == ca.OP_OUTPUT:
+            o, nz = outs
+            dst = f"xn{nz}" if o == 0 else f"yb[{_OUT_OFF}{o}_{nz}][j]"
+            stores.append(f"{dst} = {cur[ins[0]]};")
+            continue
+        if op == ca.OP_CONST:
+            code.append(f"const double v{k} = {_literal(f.instruction_constant(k))};")
+        elif op in _FUNCS:
+            name = _FUNCS[op]
+            used.add(name)
+            code.append(f"const double v{k} = {_funcname(name, math_mode)}({cur[ins[0]]});")
+        elif op in _OPS:
+            if op in (ca.OP_POW, ca.OP_CONSTPOW):
+                used.add("pow")
+            elif op in (ca.OP_ATAN2, ca.OP_HYPOT):
+                used.add("atan2" if op == ca.OP_ATAN2 else "hypot")
+            args = [cur[a] for a in ins]
+            code.append(f"const double v{k} = {_OPS[op].format(*args)};")
+        else:
+            raise CompilationError(
+                f"population kernel {f.name()!r}: CasADi operation {op} (instruction {k}) "
+                "has no population code; use the scalar compiled path"
+            )
+        cur[outs[0]] = f"v{k}"
+    return loads + code + stores, used
+
+
+_OUT_OFF = "OFF"
+
+
+def generate(
+    f: ca.Function, name: str, kinds: Sequence[str], math_mode: str, block: int, libmvec: bool
+) -> str:
+    """C source of the population kernel ``<name>_run`` of ``f`` (see :class:`PopulationKernel`)."""
+    nx = f.nnz_in(0)
+    n_out = f.n_out()
+    ny = [f.nnz_out(o) for o in range(1, n_out)]
+    offsets = np.concatenate([[0], np.cumsum(ny)]).astype(int)
+    body, used = _body(f, kinds, math_mode)
+    # resolve output offsets
+    text = "\n".join(body)
+    for o in range(1, n_out):
+        for nz in range(ny[o - 1]):
+            text = text.replace(f"[{_OUT_OFF}{o}_{nz}]", f"[{offsets[o - 1] + nz}]")
+    shared_loads = []
+    member_ptrs = []
+    for i in range(1, f.n_in()):
+        if kinds[i] == "shared":
+            shared_loads += [
+                f"  const double s{i}_{nz} = J->sh[{i}][{nz}];" for nz in range(f.nnz_in(i))
+            ]
+        elif kinds[i] == "member":
+            member_ptrs.append(f"      const double* const m{i} = J->mem[{i}] + j0;")
+    nyt = max(1, int(offsets[-1]))
+    xn_decl = " ".join(f"double xn{i};" for i in range(nx))
+    xn_back = " ".join(f"xs[{i}][j] = xn{i};" for i in range(nx))
+    scatter = []
+    for o in range(1, n_out):
+        w = ny[o - 1]
+        if w == 0:
+            continue
+        scatter.append(f"""      if (J->out[{o}]) {{
+        double* const op = J->out[{o}] + k * {w};
+        for (long j = 0; j < jn; ++j)
+          for (long i = 0; i < {w}; ++i) op[(j0 + j) * n * {w} + i] = yb[{offsets[o - 1]} + i][j];
+      }}""")
+    prelude = _math_prelude(math_mode, used, libmvec)
+    lane = "\n".join("        " + ln for ln in text.splitlines())
+    return f"""/* {name}: population kernel generated by loco-cosim oscillators/population.py
+   math = {math_mode}, block = {block}; state {nx}, outputs {ny} */
+{prelude}
+#define B {block}
+typedef struct {{
+  long m, mp, n_steps, k0, b0, b1;
+  const double* x0; double* xend;
+  const double* const* mem; const double* const* sh; double* const* out;
+}} job_t;
+
+static void run_blocks(const job_t* J) {{
+  const long mp = J->mp, n = J->n_steps, m = J->m;
+{chr(10).join(shared_loads)}
+  double xs[{max(nx, 1)}][B] __attribute__((aligned(64)));
+  double yb[{nyt}][B] __attribute__((aligned(64)));
+  for (long b = J->b0; b < J->b1; ++b) {{
+    const long j0 = b * B;
+    const long jn = (m - j0) < B ? (m - j0) : B;
+    for (long i = 0; i < {nx}; ++i) memcpy(xs[i], J->x0 + i * mp + j0, sizeof(double) * B);
+    {{
+{chr(10).join(member_ptrs)}
+    for (long k = 0; k < n; ++k) {{
+      const double kk = (double)(J->k0 + k);
+      (void)kk;
+#pragma GCC ivdep
+      for (long j = 0; j < B; ++j) {{
+        {xn_decl}
+{lane}
+        {xn_back}
+      }}
+{chr(10).join(scatter)}
+    }}
+    }}
+    if (J->xend)
+      for (long i = 0; i < {nx}; ++i) memcpy(J->xend + i * mp + j0, xs[i], sizeof(double) * B);
+  }}
+}}
+
+static void* thread_main(void* p) {{ run_blocks((const job_t*)p); return 0; }}
+
+int {name}_run(long m, long mp, long n_steps, long k0, const double* x0, double* xend,
+               const double* const* mem, const double* const* sh, double* const* out,
+               int nthreads) {{
+  const long nb = mp / B;
+  job_t jobs[{_MAX_THREADS}];
+  pthread_t th[{_MAX_THREADS}];
+  int started[{_MAX_THREADS}];
+  if (nthreads > nb) nthreads = (int)nb;
+  if (nthreads < 1) nthreads = 1;
+  if (nthreads > {_MAX_THREADS}) nthreads = {_MAX_THREADS};
+  for (int t = 0; t < nthreads; ++t) {{
+    job_t J = {{m, mp, n_steps, k0, nb * t / nthreads, nb * (t + 1) / nthreads,
+               x0, xend, mem, sh, out}};
+    jobs[t] = J;
+    started[t] = 0;
+  }}
+  for (int t = 1; t < nthreads; ++t)
+    started[t] = pthread_create(&th[t], 0, thread_main, &jobs[t]) == 0;
+  run_blocks(&jobs[0]);
+  for (int t = 1; t < nthreads; ++t) {{
+    if (started[t]) pthread_join(th[t], 0);
+    else run_blocks(&jobs[t]);
+  }}
+  return 0;
+}}
+"""
+
+
+def _auto_block(f: ca.Function, kinds: Sequence[str]) -> int:
+    """Members per block: the largest multiple of 8 (8..64) within ``_BLOCK_BYTES``."""
+    per_member = f.nnz_in(0) + sum(
+        f.nnz_in(i) for i, k in enumerate(kinds) if k == "member"
+    ) + sum(f.nnz_out(o) for o in range(f.n_out()))
+    b = _BLOCK_BYTES // (8 * max(per_member, 1)) // 8 * 8
+    return int(min(64, max(8, b)))
+
+
+# ---------------------------------------------------------------------------- the kernel
+_KINDS = ("member", "shared", "step")
+
+
+class PopulationKernel:
+    """A step function compiled to run over a whole population (see the module docstring).
+
+    Parameters
+    ----------
+    step
+        ``(x, u_1, ..., u_k) -> (x_next, y_1, ..., y_m)`` (SX, or MX that expands to SX).
+        Input and output 0 are the state (any size, also 0).
+    name
+        C name (letters, digits, ``_``); the cache key adds a hash.
+    kinds
+        Kind of each input ``u_1 .. u_k``: ``"member"`` (one value per member, constant
+        over the steps, e.g. parameters), ``"shared"`` (the same for every member, e.g.
+        ``dt``) or ``"step"`` (the step number ``k0 + k`` as a double, scalar).
+    options
+        Math, threads, compiler.
+    """
+
+    def __init__(
+        self,
+        step: ca.Function,
+        name: str,
+        kinds: Sequence[str],
+        options: PopulationOptions | None = None,
+    ) -> None:
+        self.options = options or PopulationOptions()
+        if not step.is_a("SXFunction"):
+            step = step.expand()
+        kinds = tuple(kinds)
+        if len(kinds) != step.n_in() - 1 or any(k not in _KINDS for k in kinds):
+            raise CompilationError(
+                f"population kernel {name!r}: needs one kind in {_KINDS} per input after the "
+                f"state ({step.n_in() - 1}), got {kinds}"
+            )
+        if step.nnz_in(0) != step.nnz_out(0):
+            raise CompilationError(
+                f"population kernel {name!r}: state input ({step.nnz_in(0)}) and output "
+                f"({step.nnz_out(0)}) differ in size"
+            )
+        for i, k in enumerate(kinds, start=1):
+            if k == "step" and step.nnz_in(i) != 1:
+                raise CompilationError(f"population kernel {name!r}: step input {i} is not scalar")
+        self.step, self.name, self.kinds = step, name, ("state", *kinds)
+        copts = self.options.compile or CompileOptions()
+        compiler = compiler_or_none(copts)
+        if compiler is None:
+            raise CompilationError(
+                f"population kernel {name!r} needs a C compiler (none found); use the scalar "
+                "path with CompileOptions(fallback='vm')"
+            )
+        libmvec = self.options.math != "libm" and has_libmvec(compiler)
+        self.libmvec = libmvec
+        self.block = self.options.block or _auto_block(step, self.kinds)
+        self.source = generate(step, name, self.kinds, self.options.math, self.block, libmvec)
+        link = ("-lmvec",) if libmvec else ()
+        self.library = library_path(name, self.source, compiler, copts, _FLAGS, link)
+        lib = ctypes.CDLL(str(self.library))
+        fn = getattr(lib, f"{name}_run")
+        vp = ctypes.c_void_p
+        fn.argtypes = [ctypes.c_long] * 4 + [vp, vp, vp, vp, vp, ctypes.c_int]
+        fn.restype = ctypes.c_int
+        self._lib, self._fn = lib, fn
+        self.n_x = step.nnz_in(0)
+        self.n_y = [step.nnz_out(o) for o in range(1, step.n_out())]
+
+    def run(
+        self,
+        x0: np.ndarray,
+        inputs: Sequence[np.ndarray | float],
+        n_steps: int,
+        k0: int = 0,
+        outputs: Sequence[bool] | None = None,
+        threads: int | None = None,
+    ) -> tuple[np.ndarray, list[np.ndarray | None]]:
+        """Run ``n_steps`` steps of every member.
+
+        Parameters
+        ----------
+        x0
+            Initial states, shape ``(M, n_x)``.
+        inputs
+            One array per input after the state: ``(M, nnz)`` for ``"member"`` inputs,
+            ``(nnz,)`` for ``"shared"`` ones, ``None`` (ignored) for the step index.
+        n_steps
+            Steps (>= 0).
+        k0
+            Step number of the first step (the ``"step"`` input counts from it).
+        outputs
+            Which outputs ``y_1 .. y_m`` to return (default all).
+        threads
+            Override of :meth:`PopulationOptions.threads_for`.
+
+        Returns
+        -------
+        x_end, ys
+            Final states ``(M, n_x)`` and, per output, ``(M, n_steps, nnz)`` or ``None``.
+        """
+        x0 = np.asarray(x0, dtype=float)
+        if x0.ndim != 2 or x0.shape[1] != self.n_x or x0.shape[0] < 1:
+            raise ParameterError(
+                f"{self.name}: initial states must have shape (M, {self.n_x}), got {x0.shape}"
+            )
+        m = x0.shape[0]
+        if n_steps < 0:
+            raise ParameterError(f"{self.name}: n_steps must be >= 0, got {n_steps}")
+        b = self.block
+        mp = -(-m // b) * b
+        keep = []
+
+        def soa(a: np.ndarray, width: int, where: str) -> np.ndarray:
+            a = np.asarray(a, dtype=float)
+            if a.shape != (m, width):
+                raise ParameterError(f"{self.name}: {where} must have shape ({m}, {width}), got {a.shape}")
+            out = np.empty((width, mp))
+            out[:, :m] = a.T
+            out[:, m:] = a[-1][:, None]
+            keep.append(out)
+            return out
+
+        n_in = self.step.n_in()
+        if len(inputs) != n_in - 1:
+            raise ParameterError(f"{self.name}: expected {n_in - 1} inputs, got {len(inputs)}")
+        mem = (ctypes.c_void_p * n_in)()
+        sh = (ctypes.c_void_p * n_in)()
+        for i, (kind, a) in enumerate(zip(self.kinds[1:], inputs, strict=True), start=1):
+            w = self.step.nnz_in(i)
+            if kind == "member":
+                mem[i] = soa(a, w, f"input {self.step.name_in(i)!r}").ctypes.data
+            elif kind == "shared":
+                arr = np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (w,)))
+                keep.append(arr)
+                sh[i] = arr.ctypes.data
+        xs = soa(x0, self.n_x, "initial states")
+        xend = np.empty((max(self.n_x, 1), mp))
+        want = [True] * len(self.n_y) if outputs is None else list(outputs)
+        n_out = len(self.n_y) + 1
+        outp = (ctypes.c_void_p * n_out)()
+        ys: list[np.ndarray | None] = []
+        for o, (w, on) in enumerate(zip(self.n_y, want, strict=True), start=1):
+            if on and w:
+                y = np.empty((m, n_steps, w))
+                outp[o] = y.ctypes.data
+                ys.append(y)
+            else:
+                ys.append(np.empty((m, n_steps, 0)) if on else None)
+        nt = threads if threads is not None else self.options.threads_for(m)
+        self._fn(m, mp, n_steps, k0, xs.ctypes.data, xend.ctypes.data, mem, sh, outp, nt)
+        return xend[: self.n_x, :m].T.copy(), ys
