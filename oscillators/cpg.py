@@ -176,6 +176,62 @@ class CpgNetwork:
         """
         return Simulator(self.ode, self.output_function(), dt, method, chunk, options)
 
+    def sweep(
+        self,
+        params: np.ndarray,
+        x0: np.ndarray | None = None,
+        duration: float = 20.0,
+        dt: float = 0.01,
+        method: str = "euler",
+        tol: float = 0.1,
+        sd_tol: float = 0.1,
+        window: float = 0.5,
+        options=None,
+    ):
+        """Simulate many parameter sets at once and return their phase-locking analysis.
+
+        Parameters
+        ----------
+        params
+            Parameter vectors, shape ``(M, n_params)`` (e.g. from :meth:`parameter_sets`).
+        x0
+            Initial state(s): ``(5 N,)`` shared, ``(M, 5 N)`` per set, ``None`` all zero.
+        duration
+            Simulated time (s), a multiple of ``dt``.
+        dt
+            Step (s).
+        method
+            ``"euler"`` (the paper's) or ``"rk4"``.
+        tol
+            Convergence tolerance on every lag (rad), as ``cycles_to_converge`` (0.1).
+        sd_tol
+            Largest circular SD (rad) over the window for ``phase_locked``.
+        window
+            Fraction of the record before the analysis window (0.5: the last half).
+        options
+            :class:`~oscillators.population.PopulationOptions` (math, threads, compiler).
+
+        Returns
+        -------
+        oscillators.sweep.SweepResult
+            Lags, their SD and error, convergence time and cycles, flags, per set.
+        """
+        from .sweep import run_sweep
+
+        return run_sweep(self, params, x0, duration, dt, method, tol, sd_tol, window, options)
+
+    def parameter_sets(self, count: int | None = None, **values) -> np.ndarray:
+        """Parameter vectors of many sets, ``(M, n_params)``.
+
+        Keywords as :meth:`parameters` (``omega``, ``amplitude``, ``offset``, ``a_r``,
+        ``a_x``, ``weight``, ``biases``), each a scalar, one value per set ``(M,)``, one per
+        node / coupling shared by every set, or ``(M, N)`` / ``(M, C)``; ``weight`` may
+        differ per coupling here. See :func:`oscillators.sweep.parameter_sets`.
+        """
+        from .sweep import parameter_sets
+
+        return parameter_sets(self, count, **values)
+
     # ------------------------------------------------------------------ parameters
     @property
     def n(self) -> int:

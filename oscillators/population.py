@@ -13,10 +13,12 @@ depends on the thread count).
 Math (``PopulationOptions.math``):
 
 ``"simd"`` (default)
-    ``sin``, ``cos``, ``exp`` from :mod:`oscillators.simd_math` (own branch-free
-    polynomials, error bound stated and tested there); other transcendental functions
-    (``asin``, ``tanh``, ...) from glibc's vector library libmvec where the toolchain has
-    it (else scalar libm).
+    The fastest vectorised function measured for each: ``sin`` and ``cos`` from
+    :mod:`oscillators.simd_math` (own branch-free polynomials, error bound stated and
+    tested there; 1.3-1.5 ns per value against libmvec's 1.5-1.9 ns), ``exp`` and every
+    other transcendental function (``asin``, ``tanh``, ...) from glibc's vector library
+    libmvec (``exp`` 1.3 ns against the own polynomial's 3.3 ns) where the toolchain has
+    it, else the own ``exp`` and scalar libm for the rest.
 ``"libmvec"``
     Every transcendental function from libmvec (glibc >= 2.22; ``asin`` & co. >= 2.35),
     whose documented error is a few units in the last place.
@@ -179,6 +181,8 @@ _FUNCS: dict[int, str] = {
     ca.OP_EXPM1: "expm1",
 }
 _OWN = {"sin": "ls_sin", "cos": "ls_cos", "exp": "ls_exp"}
+#: Own functions used under ``math="simd"`` even when libmvec exists (measured faster).
+_OWN_PREFERRED = ("sin", "cos")
 #: libmvec's double-precision functions (glibc 2.22: the first four; 2.35: the rest).
 _LIBMVEC = (
     "sin", "cos", "exp", "log", "pow", "tan", "asin", "acos", "atan", "sinh", "cosh",
@@ -222,18 +226,22 @@ def _math_prelude(math_mode: str, used: set[str], libmvec: bool) -> str:
     lines.append(simd_math.c_source())
     if libmvec and math_mode != "libm":
         for name in sorted(used):
-            if name in _LIBMVEC and not (math_mode == "simd" and name in _OWN):
+            if name in _LIBMVEC and not (math_mode == "simd" and name in _OWN_PREFERRED):
                 nargs = 2 if name in ("pow", "atan2", "hypot") else 1
                 args = ", ".join(["double"] * nargs)
                 lines.append(f'__attribute__((simd("notinbranch"))) double {name}({args});')
     return "\n".join(lines)
 
 
-def _funcname(name: str, math_mode: str) -> str:
-    return _OWN[name] if (math_mode == "simd" and name in _OWN) else name
+def _funcname(name: str, math_mode: str, libmvec: bool) -> str:
+    if math_mode == "simd" and name in _OWN and (name in _OWN_PREFERRED or not libmvec):
+        return _OWN[name]
+    return name
 
 
-def _body(f: ca.Function, kinds: Sequence[str], math_mode: str) -> tuple[list[str], set[str]]:
+def _body(
+    f: ca.Function, kinds: Sequence[str], math_mode: str, libmvec: bool
+) -> tuple[list[str], set[str]]:
     """C statements of one lane of ``f`` (SSA), reading inputs by kind, writing outputs."""
     cur: dict[int, str] = {}
     loads: list[str] = []
@@ -268,7 +276,8 @@ def _body(f: ca.Function, kinds: Sequence[str], math_mode: str) -> tuple[list[st
         elif op in _FUNCS:
             name = _FUNCS[op]
             used.add(name)
-            code.append(f"const double v{k} = {_funcname(name, math_mode)}({cur[ins[0]]});")
+            fn = _funcname(name, math_mode, libmvec)
+            code.append(f"const double v{k} = {fn}({cur[ins[0]]});")
         elif op in _OPS:
             if op in (ca.OP_POW, ca.OP_CONSTPOW):
                 used.add("pow")
@@ -296,7 +305,7 @@ def generate(
     n_out = f.n_out()
     ny = [f.nnz_out(o) for o in range(1, n_out)]
     offsets = np.concatenate([[0], np.cumsum(ny)]).astype(int)
-    body, used = _body(f, kinds, math_mode)
+    body, used = _body(f, kinds, math_mode, libmvec)
     # resolve output offsets
     text = "\n".join(body)
     for o in range(1, n_out):
