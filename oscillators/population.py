@@ -106,7 +106,9 @@ class PopulationOptions:
 
     def __post_init__(self) -> None:
         if self.math not in MATHS:
-            raise ParameterError(f"PopulationOptions.math must be one of {MATHS}, got {self.math!r}")
+            raise ParameterError(
+                f"PopulationOptions.math must be one of {MATHS}, got {self.math!r}"
+            )
         if self.threads is not None and not 1 <= self.threads <= _MAX_THREADS:
             raise ParameterError(
                 f"PopulationOptions.threads must be None or 1..{_MAX_THREADS}, got {self.threads}"
@@ -528,7 +530,9 @@ class PopulationKernel:
         def soa(a: np.ndarray, width: int, where: str) -> np.ndarray:
             a = np.asarray(a, dtype=float)
             if a.shape != (m, width):
-                raise ParameterError(f"{self.name}: {where} must have shape ({m}, {width}), got {a.shape}")
+                raise ParameterError(
+                    f"{self.name}: {where} must have shape ({m}, {width}), got {a.shape}"
+                )
             out = np.empty((width, mp))
             out[:, :m] = a.T
             out[:, m:] = a[-1][:, None]

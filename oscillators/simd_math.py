@@ -23,9 +23,9 @@ polynomial of ``exp r`` to ``r^13`` on ``|r| <= ln(2)/2`` (truncation 4e-18), sc
 Error bound (stated, tested in ``tests/oscillators/test_simd_math.py`` against glibc's
 correctly-rounded-within-1-ulp libm): over ``|x| <= SIN_RANGE`` (``2^20 pi/2``, 1.6e6 rad)
 ``|sin - libm| <= 4.5e-16`` and ``|cos - libm| <= 4.5e-16`` (absolute, two units in the
-last place of 1; measured at most 2.2e-16); over ``-745 <= x <= 709`` the relative error of ``exp`` is at most
-``4.5e-16`` (two units in the last place). Beyond ``SIN_RANGE`` the reduction is no longer
-exact and the absolute error grows like ``|x| 1e-16``.
+last place of 1; measured at most 2.2e-16); over ``-745 <= x <= 709`` the relative error
+of ``exp`` is at most ``4.5e-16`` (two units in the last place). Beyond ``SIN_RANGE`` the
+reduction is no longer exact and the absolute error grows like ``|x| 1e-16``.
 """
 
 from __future__ import annotations

@@ -117,7 +117,8 @@ def _couplings(net):
     """Per coupling: ``(i, j, forward directed index, reverse directed index or None)``."""
     out, k = [], 0
     for c in net.graph.couplings:
-        out.append((net.graph.index(c.i), net.graph.index(c.j), k, k + 1 if c.bidirectional else None))
+        rev = k + 1 if c.bidirectional else None
+        out.append((net.graph.index(c.i), net.graph.index(c.j), k, rev))
         k += 2 if c.bidirectional else 1
     return out
 
@@ -460,8 +461,11 @@ def numpy_sweep(
 
 
 def _per_set(value, m: int, width: int, name: str) -> np.ndarray:
-    """``value`` broadcast to ``(m, width)``: a scalar, ``(m,)`` per set, ``(width,)`` per
-    element shared by all sets, or ``(m, width)``."""
+    """``value`` broadcast to ``(m, width)``.
+
+    A scalar, ``(m,)`` per set, ``(width,)`` per element shared by all sets, or
+    ``(m, width)``.
+    """
     arr = np.asarray(value, dtype=float)
     if arr.ndim == 0:
         return np.full((m, width), float(arr))
@@ -488,14 +492,14 @@ def parameter_sets(
     weight: float | Sequence[float] | np.ndarray | None = None,
     biases: float | Sequence[float] | np.ndarray | None = None,
 ) -> np.ndarray:
-    """Parameter vectors of ``M`` sets, shape ``(M, n_params)`` (the body of
-    :meth:`CpgNetwork.parameter_sets`).
+    """Parameter vectors of ``M`` sets, shape ``(M, n_params)``.
 
-    Every argument is a scalar, one value per set ``(M,)``, one per node / coupling shared
-    by all sets, or ``(M, N)`` / ``(M, C)``. ``weight`` sets both directions of each
-    coupling (``None``: the graph's), ``biases`` the forward ``varphi_ij`` of each coupling
-    (the reverse gets ``-varphi_ij``; ``None``: the graph's). ``count`` is ``M`` (default:
-    the longest leading axis among the arguments, else 1).
+    The body of :meth:`CpgNetwork.parameter_sets`. Every argument is a scalar, one value
+    per set ``(M,)``, one per node / coupling shared by all sets, or ``(M, N)`` /
+    ``(M, C)``. ``weight`` sets both directions of each coupling (``None``: the graph's),
+    ``biases`` the forward ``varphi_ij`` of each coupling (the reverse gets
+    ``-varphi_ij``; ``None``: the graph's). ``count`` is ``M`` (default: the longest
+    leading axis among the arguments, else 1).
     """
     n = net.n
     cs = net.graph.couplings
