@@ -7,6 +7,10 @@ Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
 * ``cpg_ring1000_compile_s``    building + compiling the 1,000-oscillator ring (empty cache)
 * ``cpg_step_call_us``          one compiled Euler step called from Python (BufferedCall)
 * ``cpg_ring100_ns_per_edge_step`` / ``cpg_ring1000_ns_per_edge_step`` (linear growth check)
+* ``cpg_sweep_speedup_vs_numpy_vectorised``: ``CpgNetwork.sweep`` (population kernel, every
+  core) over ``oscillators.sweep.numpy_sweep`` (numpy vectorised over the population), the
+  same phase-locking analysis of 10,000 (weight, bias) sets of a 5-chain over 20 s at
+  10 ms (target >= 10x); with ``cpg_sweep_sets_per_s`` and ``cpg_sweep_ns_per_set_step``
 
 Usage: ``python benchmarks/bench_cpg.py [--quick]``.
 """
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import ctypes
+import os
 import subprocess
 import tempfile
 import time
@@ -24,6 +29,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from oscillators import CompileOptions, CpgNetwork, chain, ring
+from oscillators.sweep import numpy_sweep
 
 HAND_C = r"""
 #include <math.h>
@@ -184,10 +190,55 @@ def _build_hand_c(folder: Path):
     return lib
 
 
+def sweep_benchmark(quick: bool, opts: CompileOptions) -> None:
+    """10,000 (weight, bias) sets of a 5-chain over 20 s: compiled sweep vs numpy vectorised."""
+    from oscillators.population import PopulationOptions
+
+    net = CpgNetwork(chain(5, 5.0, 2 * np.pi / 5))
+    w, b = np.meshgrid(np.linspace(0.25, 10.0, 100), np.linspace(-np.pi, np.pi, 100))
+    ps = net.parameter_sets(weight=w.ravel(), biases=b.ravel())
+    x0 = net.random_state(np.random.default_rng(5))
+    popts = PopulationOptions(compile=opts)
+    duration, dt = 20.0, 0.01
+    n_steps = int(round(duration / dt))
+    print(f"# sweep: load average before {os.getloadavg()[0]:.2f}")
+    t0 = time.perf_counter()
+    net.sweep(ps[:64], x0, duration=dt * 10, options=popts)  # generate + compile
+    build = time.perf_counter() - t0
+    t_c, res = np.inf, None
+    for _ in range(2 if quick else 3):
+        t0 = time.perf_counter()
+        res = net.sweep(ps, x0, duration=duration, dt=dt, options=popts)
+        t_c = min(t_c, time.perf_counter() - t0)
+    t_n, ref = np.inf, None
+    for _ in range(1 if quick else 2):
+        t0 = time.perf_counter()
+        ref = numpy_sweep(net, ps, x0, duration=duration, dt=dt)
+        t_n = min(t_n, time.perf_counter() - t0)
+    agree = float(np.mean(res.converged == ref.converged))
+    both = res.converged & ref.converged
+    dtime = float(np.max(np.abs(res.convergence_time[both] - ref.convergence_time[both])))
+    print(
+        f"sweep of {len(ps)} sets x {n_steps} steps (5-chain): compiled {t_c:.2f} s "
+        f"(build {build:.2f} s), numpy vectorised {t_n:.2f} s; converged flags agree on "
+        f"{agree:.4f} of the sets, convergence times within {dtime:.3g} s; "
+        f"{res.converged.mean():.3f} of the sets converge"
+    )
+    print(f"BENCH cpg_sweep_speedup_vs_numpy_vectorised {t_n / t_c:.2f}")
+    print(f"BENCH cpg_sweep_sets_per_s {len(ps) / t_c:.0f}")
+    print(f"BENCH cpg_sweep_ns_per_set_step {t_c / len(ps) / n_steps * 1e9:.1f}")
+    print(f"# sweep: load average after {os.getloadavg()[0]:.2f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer steps (under a minute)")
+    ap.add_argument("--quick", action="store_true", help="fewer steps (about two minutes)")
+    ap.add_argument("--sweep-only", action="store_true", help="only the parameter sweep")
     args = ap.parse_args()
+    if args.sweep_only:
+        with tempfile.TemporaryDirectory() as tmp:
+            sweep_benchmark(args.quick, CompileOptions(cache=Path(tmp) / "cache"))
+        return
     dt = 0.01
     steps = 100_000
     np_steps = 5_000 if args.quick else 30_000
@@ -249,6 +300,7 @@ def main() -> None:
             if n == 1000:
                 print(f"BENCH cpg_ring1000_compile_s {build:.2f}")
         print(f"BENCH cpg_edge_cost_ratio_1000_vs_100 {per_edge[1000] / per_edge[100]:.2f}")
+        sweep_benchmark(args.quick, opts)
 
 
 if __name__ == "__main__":

@@ -19,6 +19,9 @@ Math (``PopulationOptions.math``):
     other transcendental function (``asin``, ``tanh``, ...) from glibc's vector library
     libmvec (``exp`` 1.3 ns against the own polynomial's 3.3 ns) where the toolchain has
     it, else the own ``exp`` and scalar libm for the rest.
+``"own"``
+    ``sin``, ``cos``, ``exp`` from :mod:`oscillators.simd_math`, scalar libm for the rest:
+    needs nothing but a C compiler (no glibc vector library).
 ``"libmvec"``
     Every transcendental function from libmvec (glibc >= 2.22; ``asin`` & co. >= 2.35),
     whose documented error is a few units in the last place.
@@ -59,7 +62,7 @@ __all__ = [
     "has_libmvec",
 ]
 
-MATHS = ("simd", "libmvec", "libm")
+MATHS = ("simd", "own", "libmvec", "libm")
 #: Bytes of one block's working set (states, member inputs, outputs): half an L1 cache.
 _BLOCK_BYTES = 16384
 _MAX_THREADS = 64
@@ -81,7 +84,7 @@ class PopulationOptions:
     Parameters
     ----------
     math
-        ``"simd"``, ``"libmvec"`` or ``"libm"`` (see the module docstring).
+        ``"simd"``, ``"own"``, ``"libmvec"`` or ``"libm"`` (see the module docstring).
     threads
         Threads per call; ``None`` uses every available core for populations of at least
         ``thread_threshold`` members and one thread below.
@@ -236,7 +239,10 @@ def _math_prelude(math_mode: str, used: set[str], libmvec: bool) -> str:
 
 
 def _funcname(name: str, math_mode: str, libmvec: bool) -> str:
-    if math_mode == "simd" and name in _OWN and (name in _OWN_PREFERRED or not libmvec):
+    if name in _OWN and (
+        math_mode == "own"
+        or (math_mode == "simd" and (name in _OWN_PREFERRED or not libmvec))
+    ):
         return _OWN[name]
     return name
 
@@ -468,7 +474,12 @@ class PopulationKernel:
                 f"population kernel {name!r} needs a C compiler (none found); use the scalar "
                 "path with CompileOptions(fallback='vm')"
             )
-        libmvec = self.options.math != "libm" and has_libmvec(compiler)
+        libmvec = self.options.math in ("simd", "libmvec") and has_libmvec(compiler)
+        if self.options.math == "libmvec" and not libmvec:
+            raise CompilationError(
+                f"population kernel {name!r}: math='libmvec' but {compiler} does not link "
+                "glibc's libmvec here; use math='simd' or 'own'"
+            )
         self.libmvec = libmvec
         self.block = self.options.block or _auto_block(step, self.kinds)
         self.source = generate(step, name, self.kinds, self.options.math, self.block, libmvec)

@@ -62,7 +62,9 @@ def test_runner_rejects_bad_input(controllers):
     with pytest.raises(ControllerParameterError, match="initial position"):
         c.make_instance(position=[0.0])
     with pytest.raises(ControllerParameterError, match="multiple of chunk"):
-        c.simulate(c.layout.defaults(), 150)
+        c.simulate(c.layout.defaults(), 150, engine="casadi")
+    with pytest.raises(ControllerParameterError, match="engine"):
+        c.simulate(c.layout.defaults(), 100, engine="gpu")
 
 
 def test_rate_limit_starts_from_initial_position(controllers):
