@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 
@@ -24,3 +25,20 @@ def test_fig6_fig7_abrupt_changes(tmp_path, load_example):
         assert fast[key] < slow[key]
     # no jumps: theta moves less than 0.05 rad per 10 ms step throughout
     assert fast["max_theta_step_rad"] < 0.05 and slow["max_theta_step_rad"] < 0.05
+
+
+def test_locking_sweep_example(tmp_path, load_example):
+    s = load_example("05_cpg_locking_sweep.py").run(tmp_path, short=True)
+    for f in ("locking_sweep.png", "locking_sweep.csv", "locking_sweep.npz", "summary.json"):
+        assert (tmp_path / f).stat().st_size > 0
+    assert json.loads((tmp_path / "summary.json").read_text()) == json.loads(json.dumps(s))
+    assert s["n_sets"] == 24 * 24
+    # the sweep's convergence times are those of the scalar path + cycles_to_converge
+    assert s["crosscheck_max_time_difference_s"] == 0.0
+    # detuning 0.1 rad/s per oscillator: weak coupling leaves the lags off the pattern,
+    # strong coupling locks every bias
+    assert 1.0 < s["lowest_locking_weight"] <= s["lowest_weight_locking_at_every_bias"] < 10
+    assert 0.2 < s["fraction_locked"] < 0.8
+    grid = np.load(tmp_path / "locking_sweep.npz")
+    assert grid["convergence_time"].shape == (24, 24)
+    assert np.all(grid["locked"][-1]) and not np.any(grid["locked"][0])

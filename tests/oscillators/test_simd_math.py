@@ -9,8 +9,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from oscillators.population import PopulationKernel, PopulationOptions, has_libmvec
 from oscillators.compile import find_compiler
+from oscillators.population import PopulationKernel, PopulationOptions, has_libmvec
 from oscillators.simd_math import EXP_REL_ERROR, SIN_ABS_ERROR, SIN_RANGE
 
 EPS = np.finfo(float).eps
@@ -90,5 +90,5 @@ def test_libmvec_functions_of_the_default_math_within_a_few_ulp():
     assert np.max(np.abs(e - np.exp(x)) / np.exp(x)) <= 4 * EPS
     u = _inputs(rng, -1.0, 1.0, 50_000)
     y = _eval(kern, u)
-    assert np.max(np.abs(y[:, 1] - np.arcsin(u)) / np.maximum(np.abs(np.arcsin(u)), 1e-300)) <= 4 * EPS
-    assert np.max(np.abs(y[:, 2] - np.tanh(u)) / np.maximum(np.abs(np.tanh(u)), 1e-300)) <= 4 * EPS
+    for col, ref in ((1, np.arcsin(u)), (2, np.tanh(u))):
+        assert np.max(np.abs(y[:, col] - ref) / np.maximum(np.abs(ref), 1e-300)) <= 4 * EPS
