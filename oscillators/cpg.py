@@ -30,9 +30,9 @@ from ._checks import finite_vector
 from .compile import CompileOptions
 from .errors import ParameterError
 from .graph import CouplingGraph
-from .integrate import Simulator
+from .integrate import FLUSH_BELOW, Simulator
 
-__all__ = ["STATE_NAMES", "CpgNetwork", "oscillator_function"]
+__all__ = ["STATE_NAMES", "CpgNetwork", "euler_step_shared", "oscillator_function"]
 
 STATE_NAMES = ("phi", "r", "dr", "x", "dx")
 _FLAT_LIMIT = 64  # networks up to this many oscillators are expanded to flat SX
@@ -388,3 +388,68 @@ class CpgNetwork:
             idx.append(k)
             k += 2 if c.bidirectional else 1
         return b[idx]
+
+
+def _couplings(net):
+    """Per coupling: ``(i, j, forward directed index, reverse directed index or None)``."""
+    out, k = [], 0
+    for c in net.graph.couplings:
+        rev = k + 1 if c.bidirectional else None
+        out.append((net.graph.index(c.i), net.graph.index(c.j), k, rev))
+        k += 2 if c.bidirectional else 1
+    return out
+
+
+def euler_step_shared(net: CpgNetwork, x: ca.SX, p: ca.SX, dt: ca.SX):
+    """One Euler step of the network with one sine per bidirectional coupling.
+
+    The reverse term's ``sin((phi_i - phi_j) - (-varphi))`` is exactly
+    ``-sin((phi_j - phi_i) - varphi)`` in IEEE arithmetic (negation is exact, rounding is
+    symmetric, ``sin`` is odd in libm and in :mod:`oscillators.simd_math`), so this step
+    equals :func:`~oscillators.integrate.discrete_step` of :attr:`CpgNetwork.ode` bit for
+    bit (same operation order, tested) at half the sines, whenever every reverse bias of
+    ``p`` is exactly minus its forward bias (what :meth:`CpgNetwork.parameters` builds).
+    Returns ``(x_next, u, sin u)`` with ``u_c = (phi_j - phi_i) - varphi_c`` of every
+    coupling at the *input* state.
+    """
+    n, e = net.n, net.layout.n_edges
+    phi, r, dr, xo, dx = (x[c::5] for c in range(5))
+    om, amp, off = p[:n], p[n : 2 * n], p[2 * n : 3 * n]
+    a_r, a_x = p[3 * n], p[3 * n + 1]
+    w, b = p[3 * n + 2 : 3 * n + 2 + e], p[3 * n + 2 + e :]
+    directed = net.graph.directed()
+    sines: dict[int, ca.SX] = {}
+    us, fwd = [], []
+    for i, j, f, rv in _couplings(net):
+        u = (phi[j] - phi[i]) - b[f]
+        us.append(u)
+        sv = ca.sin(u)
+        fwd.append(sv)
+        sines[f] = sv
+        if rv is not None:
+            sines[rv] = -sv
+    terms: list[list[ca.SX]] = [[] for _ in range(n)]
+    for m in range(net.max_in):
+        for i in range(n):
+            q = int(net._edge[m, i])
+            if q < e:
+                src = directed[q][1]
+                terms[i].append((w[q] * r[src]) * sines[q])
+    out = []
+    for i in range(n):
+        acc = None
+        for t in terms[i]:
+            acc = t if acc is None else acc + t
+        dphi = om[i] if acc is None else om[i] + acc
+        ddr = a_r * ((a_r / 4) * (amp[i] - r[i]) - dr[i])
+        ddx = a_x * ((a_x / 4) * (off[i] - xo[i]) - dx[i])
+        out += [
+            phi[i] + dt * dphi,
+            r[i] + dt * dr[i],
+            dr[i] + dt * ddr,
+            xo[i] + dt * dx[i],
+            dx[i] + dt * ddx,
+        ]
+    xn = ca.vertcat(*out)
+    xn = ca.if_else(ca.fabs(xn) < FLUSH_BELOW, 0, xn)
+    return xn, us, fwd

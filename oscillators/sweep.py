@@ -30,8 +30,9 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from .cpg import _couplings, euler_step_shared
 from .errors import ParameterError
-from .integrate import FLUSH_BELOW, discrete_step
+from .integrate import discrete_step
 from .population import PopulationKernel, PopulationOptions
 
 __all__ = ["SweepResult", "check_sets", "numpy_sweep", "parameter_sets", "run_sweep", "sweep_step"]
@@ -113,16 +114,6 @@ def _pairs(net) -> tuple[tuple[tuple[int, int], ...], list[int]]:
     return tuple(pairs), idx
 
 
-def _couplings(net):
-    """Per coupling: ``(i, j, forward directed index, reverse directed index or None)``."""
-    out, k = [], 0
-    for c in net.graph.couplings:
-        rev = k + 1 if c.bidirectional else None
-        out.append((net.graph.index(c.i), net.graph.index(c.j), k, rev))
-        k += 2 if c.bidirectional else 1
-    return out
-
-
 def antisymmetric(net, ps: np.ndarray) -> bool:
     """Whether every reverse bias is exactly minus its forward bias in every set."""
     e0 = 3 * net.n + 2 + net.layout.n_edges
@@ -131,59 +122,6 @@ def antisymmetric(net, ps: np.ndarray) -> bool:
         for _i, _j, f, r in _couplings(net)
         if r is not None
     )
-
-
-def _euler_shared_sines(net, x, p, dt):
-    """One Euler step of the network with one sine per bidirectional coupling.
-
-    The reverse term's ``sin((phi_i - phi_j) - (-varphi))`` is exactly
-    ``-sin((phi_j - phi_i) - varphi)`` in IEEE arithmetic (negation is exact, rounding is
-    symmetric, ``sin`` is odd in libm and in :mod:`oscillators.simd_math`), so this step
-    equals :func:`~oscillators.integrate.discrete_step` of :attr:`CpgNetwork.ode` bit for
-    bit (same operation order, tested) at half the sines. Returns ``(x_next, u, sin u)``
-    with ``u_c = (phi_j - phi_i) - varphi_c`` of every coupling at the *input* state.
-    """
-    n, e = net.n, net.layout.n_edges
-    phi, r, dr, xo, dx = (x[c::5] for c in range(5))
-    om, amp, off = p[:n], p[n : 2 * n], p[2 * n : 3 * n]
-    a_r, a_x = p[3 * n], p[3 * n + 1]
-    w, b = p[3 * n + 2 : 3 * n + 2 + e], p[3 * n + 2 + e :]
-    directed = net.graph.directed()
-    sines: dict[int, ca.SX] = {}
-    us, fwd = [], []
-    for i, j, f, rv in _couplings(net):
-        u = (phi[j] - phi[i]) - b[f]
-        us.append(u)
-        sv = ca.sin(u)
-        fwd.append(sv)
-        sines[f] = sv
-        if rv is not None:
-            sines[rv] = -sv
-    terms: list[list[ca.SX]] = [[] for _ in range(n)]
-    for m in range(net.max_in):
-        for i in range(n):
-            q = int(net._edge[m, i])
-            if q < e:
-                src = directed[q][1]
-                terms[i].append((w[q] * r[src]) * sines[q])
-    out = []
-    for i in range(n):
-        acc = None
-        for t in terms[i]:
-            acc = t if acc is None else acc + t
-        dphi = om[i] if acc is None else om[i] + acc
-        ddr = a_r * ((a_r / 4) * (amp[i] - r[i]) - dr[i])
-        ddx = a_x * ((a_x / 4) * (off[i] - xo[i]) - dx[i])
-        out += [
-            phi[i] + dt * dphi,
-            r[i] + dt * dr[i],
-            dr[i] + dt * ddr,
-            xo[i] + dt * dx[i],
-            dx[i] + dt * ddx,
-        ]
-    xn = ca.vertcat(*out)
-    xn = ca.if_else(ca.fabs(xn) < FLUSH_BELOW, 0, xn)
-    return xn, us, fwd
 
 
 def sweep_step(net, method: str = "euler", shared_sines: bool = True) -> ca.Function:
@@ -208,7 +146,7 @@ def sweep_step(net, method: str = "euler", shared_sines: bool = True) -> ca.Func
     last_bad = s[5 * n]
     sc, ss = s[5 * n + 1 : 5 * n + 1 + npair], s[5 * n + 1 + npair :]
     if shared_sines and method == "euler":
-        xn, us, sin_u = _euler_shared_sines(net, x, p, dt)
+        xn, us, sin_u = euler_step_shared(net, x, p, dt)
     else:
         ode = net.ode if net.ode.is_a("SXFunction") else net.ode.expand()
         xn = discrete_step(ode, method)(x, p, dt)

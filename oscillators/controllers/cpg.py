@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 
 from ..compile import CompileOptions
-from ..cpg import CpgNetwork
+from ..cpg import CpgNetwork, euler_step_shared
 from ..graph import CouplingGraph
 from ..integrate import discrete_step
 from .base import Controller
@@ -100,7 +100,9 @@ class CpgController(Controller):
 
     def _update(self, x, q, t, dt, y, lim):
         theta = x[3::5] + x[1::5] * ca.cos(x[0::5])
-        return self._step(x, q, dt), theta
+        # prepare() gives every reverse term -varphi exactly, so the Euler step with one
+        # sine per coupling is the same function bit for bit (tested), at fewer sines
+        return euler_step_shared(self.network, x, q, dt)[0], theta
 
     def initial_state(self, q: np.ndarray) -> np.ndarray:
         """All phases, amplitudes and offsets 0 (theta starts at 0 and grows smoothly)."""
