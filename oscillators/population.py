@@ -7,8 +7,9 @@ with the population as the *inner* loop: every value of the step becomes a local
 of a loop over a block of ``block`` members whose states live in structure-of-arrays
 order (``x[i][j]``: state ``i`` of member ``j``), so gcc vectorises the whole step (4
 members per AVX2 instruction). Around it: the loop over steps, then the loop over blocks,
-split over threads (POSIX threads, whole blocks per thread, so a member's arithmetic never
-depends on the thread count).
+split over threads (POSIX threads taking whole blocks from a shared atomic counter, so a thread
+the scheduler of a loaded machine holds back takes fewer blocks, and a member's arithmetic
+never depends on the thread count or on which thread ran it).
 
 Math (``PopulationOptions.math``):
 
@@ -65,6 +66,9 @@ __all__ = [
 MATHS = ("simd", "own", "libmvec", "libm")
 #: Bytes of one block's working set (states, member inputs, outputs): half an L1 cache.
 _BLOCK_BYTES = 16384
+#: Steps whose outputs are buffered per block before they are written out (each member's
+#: rows are then contiguous runs of ``_STEPS_BUFFERED * n_y`` values).
+_STEPS_BUFFERED = 8
 _MAX_THREADS = 64
 _FLAGS = ("-fno-trapping-math", "-pthread")
 
@@ -86,12 +90,15 @@ class PopulationOptions:
     math
         ``"simd"``, ``"own"``, ``"libmvec"`` or ``"libm"`` (see the module docstring).
     threads
-        Threads per call; ``None`` uses every available core for populations of at least
-        ``thread_threshold`` members and one thread below.
+        Threads per call; ``None``: every available core for a call of at least
+        ``thread_threshold`` member-steps and while the cores are free (1-minute load
+        average below cores + 0.5), else one. On the shared 2-core machine at load 10, a
+        second thread that the scheduler preempts holding a block made a 3 ms call take
+        12 ms; on a quiet core two threads halve a long call. Results never depend on it.
     thread_threshold
-        Smallest population split over threads under ``threads=None``. Thread start-up
-        costs ~50-100 us; 64 members of the 4-module controllers over 10 s take ~0.5-2 ms,
-        so two threads pay from about 64 members (measured, ``docs/notes``).
+        Smallest ``members x steps`` split over threads under ``threads=None``: 50,000
+        member-steps are 1-3 ms on one core, against ~0.1 ms to start a thread
+        (measured, ``docs/notes/2026-12-17-population-simd.md``).
     block
         Members per inner (vectorised) loop, a multiple of 8; ``None`` picks the largest
         (up to 64) whose states, member inputs and outputs fit in 16 KB, half a level-1
@@ -103,7 +110,7 @@ class PopulationOptions:
 
     math: str = "simd"
     threads: int | None = None
-    thread_threshold: int = 64
+    thread_threshold: int = 50_000
     block: int | None = None
     compile: CompileOptions | None = None
 
@@ -125,11 +132,18 @@ class PopulationOptions:
                 f"PopulationOptions.thread_threshold must be >= 1, got {self.thread_threshold}"
             )
 
-    def threads_for(self, m: int) -> int:
-        """Threads used for a population of ``m`` members."""
+    def threads_for(self, m: int, n_steps: int = 1) -> int:
+        """Threads used for ``m`` members over ``n_steps`` steps."""
         if self.threads is not None:
             return self.threads
-        return available_cores() if m >= self.thread_threshold else 1
+        cores = available_cores()
+        if cores < 2 or m * max(n_steps, 1) < self.thread_threshold:
+            return 1
+        try:
+            busy = os.getloadavg()[0] >= cores + 0.5
+        except OSError:  # pragma: no cover - no load average
+            busy = False
+        return 1 if busy else cores
 
 
 # ---------------------------------------------------------------------------- code generation
@@ -227,7 +241,8 @@ def has_libmvec(compiler: str) -> bool:
 
 
 def _math_prelude(math_mode: str, used: set[str], libmvec: bool) -> str:
-    lines = ["#include <math.h>", "#include <pthread.h>", "#include <string.h>"]
+    lines = ["#include <math.h>", "#include <pthread.h>", "#include <sched.h>"]
+    lines += ["#include <stdlib.h>", "#include <string.h>"]
     lines.append(simd_math.c_source())
     if libmvec and math_mode != "libm":
         for name in sorted(used):
@@ -276,7 +291,7 @@ def _body(
             continue
         if op == ca.OP_OUTPUT:
             o, nz = outs
-            dst = f"xn{nz}" if o == 0 else f"yb[{_OUT_OFF}{o}_{nz}][j]"
+            dst = f"xn{nz}" if o == 0 else f"yb[ks][{_OUT_OFF}{o}_{nz}][j]"
             stores.append(f"{dst} = {cur[ins[0]]};")
             continue
         if op == ca.OP_CONST:
@@ -336,36 +351,48 @@ def generate(
         w = ny[o - 1]
         if w == 0:
             continue
-        scatter.append(f"""      if (J->out[{o}]) {{
-        double* const op = J->out[{o}] + k * {w};
-        for (long j = 0; j < jn; ++j)
-          for (long i = 0; i < {w}; ++i) op[(j0 + j) * n * {w} + i] = yb[{offsets[o - 1]} + i][j];
-      }}""")
+        # each member's cnt steps of output o are contiguous in (M, n_steps, w)
+        scatter.append(f"""      if (J->out[{o}])
+        for (long j = 0; j < jn; ++j) {{
+          double* const op = J->out[{o}] + ((j0 + j) * n + kb) * {w};
+          for (long s = 0; s < cnt; ++s)
+            for (long i = 0; i < {w}; ++i) op[s * {w} + i] = yb[s][{offsets[o - 1]} + i][j];
+        }}""")
     prelude = _math_prelude(math_mode, used, libmvec)
     lane = "\n".join("        " + ln for ln in text.splitlines())
     return f"""/* {name}: population kernel generated by loco-cosim oscillators/population.py
    math = {math_mode}, block = {block}; state {nx}, outputs {ny} */
 {prelude}
 #define B {block}
+#define SB {_STEPS_BUFFERED}
+/* One job per call, on the heap: worker threads are detached and may start after the
+   caller has returned (a loaded machine); such a late worker finds no block left and only
+   touches next, nb and refs, never the caller's arrays. */
 typedef struct {{
-  long m, mp, n_steps, k0, b0, b1;
+  long m, mp, n_steps, k0, nb;
+  long next, done, refs;  /* atomic: next block to take, blocks finished, references */
   const double* x0; double* xend;
   const double* const* mem; const double* const* sh; double* const* out;
 }} job_t;
 
-static void run_blocks(const job_t* J) {{
-  const long mp = J->mp, n = J->n_steps, m = J->m;
-{chr(10).join(shared_loads)}
+static void run_blocks(job_t* J) {{
   double xs[{max(nx, 1)}][B] __attribute__((aligned(64)));
-  double yb[{nyt}][B] __attribute__((aligned(64)));
-  for (long b = J->b0; b < J->b1; ++b) {{
+  double yb[SB][{nyt}][B] __attribute__((aligned(64)));
+  for (;;) {{
+    /* blocks are taken one at a time: a thread the scheduler holds back gets fewer */
+    const long b = __atomic_fetch_add(&J->next, 1, __ATOMIC_RELAXED);
+    if (b >= J->nb) break;
+    const long mp = J->mp, n = J->n_steps, m = J->m;
+{chr(10).join("  " + ln for ln in shared_loads)}
     const long j0 = b * B;
     const long jn = (m - j0) < B ? (m - j0) : B;
     for (long i = 0; i < {nx}; ++i) memcpy(xs[i], J->x0 + i * mp + j0, sizeof(double) * B);
     {{
 {chr(10).join(member_ptrs)}
-    for (long k = 0; k < n; ++k) {{
-      const double kk = (double)(J->k0 + k);
+    for (long kb = 0; kb < n; kb += SB) {{
+      const long cnt = (n - kb) < SB ? (n - kb) : SB;
+      for (long ks = 0; ks < cnt; ++ks) {{
+      const double kk = (double)(J->k0 + kb + ks);
       (void)kk;
 #pragma GCC ivdep
       for (long j = 0; j < B; ++j) {{
@@ -373,39 +400,48 @@ static void run_blocks(const job_t* J) {{
 {lane}
         {xn_back}
       }}
+      }}
 {chr(10).join(scatter)}
     }}
     }}
     if (J->xend)
       for (long i = 0; i < {nx}; ++i) memcpy(J->xend + i * mp + j0, xs[i], sizeof(double) * B);
+    __atomic_fetch_add(&J->done, 1, __ATOMIC_RELEASE);
   }}
 }}
 
-static void* thread_main(void* p) {{ run_blocks((const job_t*)p); return 0; }}
+static void release(job_t* J) {{
+  if (__atomic_sub_fetch(&J->refs, 1, __ATOMIC_ACQ_REL) == 0) free(J);
+}}
+
+static void* thread_main(void* p) {{
+  run_blocks((job_t*)p);
+  release((job_t*)p);
+  return 0;
+}}
 
 int {name}_run(long m, long mp, long n_steps, long k0, const double* x0, double* xend,
                const double* const* mem, const double* const* sh, double* const* out,
                int nthreads) {{
   const long nb = mp / B;
-  job_t jobs[{_MAX_THREADS}];
-  pthread_t th[{_MAX_THREADS}];
-  int started[{_MAX_THREADS}];
+  job_t* J = (job_t*)malloc(sizeof(job_t));
+  if (!J) return 1;
+  job_t init = {{m, mp, n_steps, k0, nb, 0, 0, 1, x0, xend, mem, sh, out}};
+  *J = init;
   if (nthreads > nb) nthreads = (int)nb;
-  if (nthreads < 1) nthreads = 1;
   if (nthreads > {_MAX_THREADS}) nthreads = {_MAX_THREADS};
-  for (int t = 0; t < nthreads; ++t) {{
-    job_t J = {{m, mp, n_steps, k0, nb * t / nthreads, nb * (t + 1) / nthreads,
-               x0, xend, mem, sh, out}};
-    jobs[t] = J;
-    started[t] = 0;
-  }}
-  for (int t = 1; t < nthreads; ++t)
-    started[t] = pthread_create(&th[t], 0, thread_main, &jobs[t]) == 0;
-  run_blocks(&jobs[0]);
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
   for (int t = 1; t < nthreads; ++t) {{
-    if (started[t]) pthread_join(th[t], 0);
-    else run_blocks(&jobs[t]);
+    pthread_t th;
+    __atomic_add_fetch(&J->refs, 1, __ATOMIC_RELAXED);
+    if (pthread_create(&th, &attr, thread_main, J) != 0) release(J);
   }}
+  pthread_attr_destroy(&attr);
+  run_blocks(J);  /* the caller works too and covers threads that never start */
+  while (__atomic_load_n(&J->done, __ATOMIC_ACQUIRE) < nb) sched_yield();
+  release(J);
   return 0;
 }}
 """
@@ -413,9 +449,11 @@ int {name}_run(long m, long mp, long n_steps, long k0, const double* x0, double*
 
 def _auto_block(f: ca.Function, kinds: Sequence[str]) -> int:
     """Members per block: the largest multiple of 8 (8..64) within ``_BLOCK_BYTES``."""
-    per_member = f.nnz_in(0) + sum(
-        f.nnz_in(i) for i, k in enumerate(kinds) if k == "member"
-    ) + sum(f.nnz_out(o) for o in range(f.n_out()))
+    per_member = (
+        f.nnz_in(0)
+        + sum(f.nnz_in(i) for i, k in enumerate(kinds) if k == "member")
+        + _STEPS_BUFFERED * sum(f.nnz_out(o) for o in range(1, f.n_out()))
+    )
     b = _BLOCK_BYTES // (8 * max(per_member, 1)) // 8 * 8
     return int(min(64, max(8, b)))
 
@@ -576,6 +614,7 @@ class PopulationKernel:
                 ys.append(y)
             else:
                 ys.append(np.empty((m, n_steps, 0)) if on else None)
-        nt = threads if threads is not None else self.options.threads_for(m)
-        self._fn(m, mp, n_steps, k0, xs.ctypes.data, xend.ctypes.data, mem, sh, outp, nt)
+        nt = threads if threads is not None else self.options.threads_for(m, n_steps)
+        if self._fn(m, mp, n_steps, k0, xs.ctypes.data, xend.ctypes.data, mem, sh, outp, nt):
+            raise MemoryError(f"{self.name}: the kernel could not allocate its job")
         return xend[: self.n_x, :m].T.copy(), ys

@@ -159,7 +159,8 @@ def simulate_population(
         Steps per compiled block (``engine="casadi"`` only).
     threads
         ``"population"``: threads of the kernel (``None``: all cores from
-        ``options.thread_threshold`` members on); ``"casadi"``: threads of CasADi's map
+        ``options.thread_threshold`` member-steps on, while the cores are free);
+        ``"casadi"``: threads of CasADi's map
         (``None``: 1).
     engine
         ``"population"`` (default): the population-major SIMD kernel of
