@@ -80,8 +80,21 @@ def _block(controller, n: int) -> ca.Function:
     return compile_loop(one, n, f"{controller.kind}_{nm}_blk{n}", (2,), controller.options)
 
 
-def population_kernels(controller, options: PopulationOptions) -> tuple[PopulationKernel, ...]:
-    """``(prepare, step)`` population kernels of ``controller`` (cached on it per options)."""
+#: A ``prepare`` expanding to more SX instructions than this stays on the scalar path: the
+#: tfc normaliser (Newton from 32 starts, ~25k instructions) took 74-140 s to compile as a
+#: population kernel, against well under 1 ms per set to run it per member.
+PREPARE_KERNEL_LIMIT = 4000
+
+
+def population_kernels(
+    controller, options: PopulationOptions
+) -> tuple[PopulationKernel | None, PopulationKernel]:
+    """``(prepare, step)`` population kernels of ``controller`` (cached on it per options).
+
+    ``prepare`` is ``None`` when its expanded expression exceeds
+    :data:`PREPARE_KERNEL_LIMIT` instructions; the compiled scalar ``prepare`` (mapped
+    over the members) serves instead.
+    """
     cache = controller.__dict__.setdefault("_population_cache", {})
     key = ("kernels", options)
     if key not in cache:
@@ -89,11 +102,16 @@ def population_kernels(controller, options: PopulationOptions) -> tuple[Populati
         tag = f"{controller.kind}_{nm}_{options.math}"
         prep = controller.prepare_function
         prep = prep if prep.is_a("SXFunction") else prep.expand()
-        p = ca.SX.sym("p", prep.nnz_in(0))
-        none = ca.SX.sym("none", 0)
-        prep_step = ca.Function("prep", [none, p], [none, prep(p)], ["x", "p"], ["x_next", "q"])
+        prep_kernel = None
+        if prep.n_instructions() <= PREPARE_KERNEL_LIMIT:
+            p = ca.SX.sym("p", prep.nnz_in(0))
+            none = ca.SX.sym("none", 0)
+            prep_step = ca.Function(
+                "prep", [none, p], [none, prep(p)], ["x", "p"], ["x_next", "q"]
+            )
+            prep_kernel = PopulationKernel(prep_step, f"{tag}_prep", ("member",), options)
         cache[key] = (
-            PopulationKernel(prep_step, f"{tag}_prep", ("member",), options),
+            prep_kernel,
             PopulationKernel(
                 closed_loop_step(controller, step_time=True),
                 f"{tag}_pop",
@@ -184,8 +202,11 @@ def simulate_population(
     if engine == "population":
         opts = options or PopulationOptions(compile=controller.options)
         prep, kern = population_kernels(controller, opts)
-        _, (qs,) = prep.run(np.zeros((m, 0)), [ps], 1, threads=threads)
-        qs = qs[:, 0, :]
+        if prep is not None:
+            _, (qs,) = prep.run(np.zeros((m, 0)), [ps], 1, threads=threads)
+            qs = qs[:, 0, :]
+        else:
+            qs = np.asarray(controller.compiled_prepare.map(m)(ps.T)).T
         z0 = controller.initial_states(qs)
         w0 = np.hstack([z0, np.zeros((m, 2 * nm))])  # [x, u_prev = 0, y = 0]
         shared = [None, [dt], limits.vector(nm), [plant.decay(dt)]]
