@@ -141,11 +141,14 @@ def c_source() -> str:
 #else
 #define LS_FMA(a, b, c) ((a) * (b) + (c))
 #endif
+/* C99 fmin/fmax (a NaN argument yields the other one); "x < y ? x : y" is one minpd */
 static inline __attribute__((always_inline)) double ls_fmin(double x, double y) {{
-  return x < y ? x : (y == y ? y : x);
+  double r = x < y ? x : y;
+  return y != y ? x : r;
 }}
 static inline __attribute__((always_inline)) double ls_fmax(double x, double y) {{
-  return x > y ? x : (y == y ? y : x);
+  double r = x > y ? x : y;
+  return y != y ? x : r;
 }}
 /* sin r on |r| <= pi/2 (Taylor to r^23) */
 static inline __attribute__((always_inline)) double ls_sinpoly(double r) {{
@@ -156,22 +159,21 @@ static inline __attribute__((always_inline)) double ls_sinpoly(double r) {{
 static inline __attribute__((always_inline)) double ls_sub_halfpi(double x, double m) {{
   return ((x - m * {_hex(p1)}) - m * {_hex(p2)}) - m * {_hex(p3)};
 }}
-/* 1 if the integer-valued k is odd, else 0 */
-static inline __attribute__((always_inline)) int ls_odd(double k) {{
+/* (-1)^k for an integer-valued k, by arithmetic only (k - 2 round(k / 2) is -1, 0 or 1):
+   no integer-typed condition, which gcc 12 failed to vectorise inside large loops */
+static inline __attribute__((always_inline)) double ls_parity_sign(double k) {{
   double h = k * 0.5;
-  return ((h + LS_MAGIC) - LS_MAGIC) != h;
+  return 1.0 - 2.0 * fabs(k - 2.0 * ((h + LS_MAGIC) - LS_MAGIC));
 }}
 /* sin x = (-1)^k sin(x - k pi), k = round(x / pi) */
 static inline __attribute__((always_inline)) double ls_sin(double x) {{
   double k = (x * {_hex(one_over_pi)} + LS_MAGIC) - LS_MAGIC;
-  double v = ls_sinpoly(ls_sub_halfpi(x, 2.0 * k));
-  return ls_odd(k) ? -v : v;
+  return ls_parity_sign(k) * ls_sinpoly(ls_sub_halfpi(x, 2.0 * k));
 }}
 /* cos x = (-1)^k sin(x - (k - 1/2) pi), k = round(x / pi + 1/2) */
 static inline __attribute__((always_inline)) double ls_cos(double x) {{
   double k = (x * {_hex(one_over_pi)} + 0.5 + LS_MAGIC) - LS_MAGIC;
-  double v = ls_sinpoly(ls_sub_halfpi(x, 2.0 * k - 1.0));
-  return ls_odd(k) ? -v : v;
+  return ls_parity_sign(k) * ls_sinpoly(ls_sub_halfpi(x, 2.0 * k - 1.0));
 }}
 static inline __attribute__((always_inline)) double ls_exp(double x) {{
   double xc = x < -746.0 ? -746.0 : (x > 710.0 ? 710.0 : x);

@@ -127,6 +127,16 @@ class Controller:
             return np.zeros((qs.shape[0], self.n_state))
         return np.stack([self.initial_state(q) for q in qs]).reshape(qs.shape[0], self.n_state)
 
+    def population_prepare(self, ps: np.ndarray, options) -> np.ndarray | None:
+        """Hook: internal vectors ``(M, n_q)`` of a validated population, or ``None``.
+
+        ``None`` (the default) lets the population engine compile ``prepare`` as a kernel.
+        A controller whose ``prepare`` is too large for that (the tfc normaliser) computes
+        it here with a kernel of its own (``options``: the engine's
+        :class:`~oscillators.population.PopulationOptions`).
+        """
+        return None
+
     def _n_internal(self) -> int:
         return len(self.layout)
 

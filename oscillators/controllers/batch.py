@@ -17,6 +17,7 @@ import numpy as np
 
 from ..compile import BufferedCall, compile_loop
 from ..population import PopulationKernel, PopulationOptions
+from .base import Controller
 from .errors import ControllerParameterError
 from .servo import ServoLag, ServoLimits
 
@@ -103,7 +104,8 @@ def population_kernels(
         prep = controller.prepare_function
         prep = prep if prep.is_a("SXFunction") else prep.expand()
         prep_kernel = None
-        if prep.n_instructions() <= PREPARE_KERNEL_LIMIT:
+        own = type(controller).population_prepare is not Controller.population_prepare
+        if not own and prep.n_instructions() <= PREPARE_KERNEL_LIMIT:
             p = ca.SX.sym("p", prep.nnz_in(0))
             none = ca.SX.sym("none", 0)
             prep_step = ca.Function(
@@ -202,7 +204,10 @@ def simulate_population(
     if engine == "population":
         opts = options or PopulationOptions(compile=controller.options)
         prep, kern = population_kernels(controller, opts)
-        if prep is not None:
+        qs = controller.population_prepare(ps, opts)
+        if qs is not None:
+            pass
+        elif prep is not None:
             _, (qs,) = prep.run(np.zeros((m, 0)), [ps], 1, threads=threads)
             qs = qs[:, 0, :]
         else:

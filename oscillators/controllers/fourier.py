@@ -151,6 +151,54 @@ class FourierController(Controller):
         inv_phi = 1 / ca.fmax(phi, 1e-12)
         return ca.vertcat(g[0], ca.vec(ca.vertcat(m, inv_phi)))
 
+    def population_prepare(self, ps: np.ndarray, options) -> np.ndarray | None:
+        """``prepare`` of a population with the normaliser as a population kernel (K > 1).
+
+        The expanded ``prepare`` of tfc is ~29k SX instructions (Newton from 32 starts per
+        module), 74-140 s for gcc as one kernel; here the starts are the *steps* of a
+        kernel whose state is the running maximum per module (``|f|`` at start ``k`` is
+        ``_newton_function`` at ``s0 = k 2 pi / (16 K)``, the same values as the
+        ``linspace`` of :func:`fourier_normaliser`), compiled in ~2 s. The rest of
+        ``prepare`` (``1 / max(phi, 1e-12)``, the layout of ``q``) is the same arithmetic in
+        numpy. ``None`` for ffc (its ``prepare`` is small).
+        """
+        k, n = self.harmonics, self.n_modules
+        if k == 1:
+            return None
+        mm = ps.shape[0]
+        g, rest = ps[:, : self._n_global], ps[:, self._n_global :]
+        m = rest.reshape(mm, -1, self._n_module).transpose(0, 2, 1)  # (M, 2 + 2K, N)
+        if self.homogeneous:
+            m = np.repeat(m, n, axis=2)
+        coef = np.concatenate([m[:, 1:2], m[:, 2::2], m[:, 3::2]], axis=1)  # a0, a, b
+        cache = self.__dict__.setdefault("_population_cache", {})
+        key = ("normaliser", options)
+        if key not in cache:
+            from ..population import PopulationKernel
+
+            best = ca.SX.sym("best", n)
+            c = ca.SX.sym("coef", n * (1 + 2 * k))
+            kk, h = ca.SX.sym("k"), ca.SX.sym("h")
+            newton = _newton_function(k)
+            nxt = []
+            for i in range(n):
+                c0 = i * (1 + 2 * k)
+                v = newton(c[c0], c[c0 + 1 : c0 + 1 + k], c[c0 + 1 + k : c0 + 1 + 2 * k], kk * h)
+                nxt.append(ca.fmax(best[i], v))
+            f = ca.Function("norm", [best, c, kk, h], [ca.vertcat(*nxt)])
+            name = f"{self.kind}_{n}_{options.math}_norm"
+            cache[key] = PopulationKernel(f, name, ("member", "step", "shared"), options)
+        n_starts = 16 * k
+        step = 2 * math.pi / n_starts  # numpy.linspace(0, 2 pi, n, endpoint=False)'s step
+        phi, _ = cache[key].run(
+            np.full((mm, n), -np.inf),
+            [coef.transpose(0, 2, 1).reshape(mm, -1), None, [step]],
+            n_starts,
+        )
+        inv_phi = 1 / np.maximum(phi, 1e-12)
+        per_module = np.concatenate([m, inv_phi[:, None, :]], axis=1)  # (M, 3 + 2K, N)
+        return np.hstack([g[:, :1], per_module.transpose(0, 2, 1).reshape(mm, -1)])
+
     def _update(self, x, q, t, dt, y, lim):
         k, n = self.harmonics, self.n_modules
         w = q[0]
