@@ -21,7 +21,7 @@ def workdir(tmp_path_factory):
                 "--trace",
                 str(path / "trace.csv"),
                 "--duration",
-                "6",
+                "6s",
                 "--sweeps",
                 "2",
             ]
@@ -104,7 +104,9 @@ def test_cli_errors_are_reported(workdir, capsys):
     assert calibrate.main([str(bad), "-o", str(workdir / "x.json")]) == 2
     err = capsys.readouterr().err
     assert str(bad) in err and "row 2" in err and "'reading'" in err
-    assert calibrate.main([str(workdir / "sweeps.csv"), "--degree", "four"]) == 2
+    with pytest.raises(SystemExit) as info:  # argparse: exit status 2, one line naming it
+        calibrate.main([str(workdir / "sweeps.csv"), "--degree", "four"])
+    assert info.value.code == 2 and "--degree" in capsys.readouterr().err
     assert (
         filter_cli.main(
             [str(workdir / "trace.csv"), "--calibration", str(workdir / "missing.json")]
@@ -123,7 +125,7 @@ def test_module_entry_points(tmp_path):
         )
 
     args = ["-o", str(tmp_path / "s.csv"), "--trace", str(tmp_path / "t.csv")]
-    assert synth.main([*args, "--sweeps", "1", "--duration", "3"]) == 0  # in-process (fixture)
+    assert synth.main([*args, "--sweeps", "1", "--duration", "3s"]) == 0  # in-process (fixture)
     done = run(
         "identification.calibrate",
         str(tmp_path / "s.csv"),
