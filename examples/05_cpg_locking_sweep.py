@@ -22,8 +22,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import _atomic, cli, save_csv, save_figure, save_json
+from _common import cli, save_csv, save_figure, save_json
 
+import loco_io
 from oscillators import CpgNetwork, chain
 from oscillators.analysis import cycles_to_converge, phases_from_states
 
@@ -118,10 +119,9 @@ def run(out_dir: Path, short: bool = False, seed: int = 7) -> dict:
         ],
         rows,
     )
-    _atomic(
+    loco_io.write_npz(
         out_dir / "locking_sweep.npz",
-        lambda tmp: np.savez(
-            tmp,
+        dict(
             weights=weights,
             biases=biases,
             convergence_time=conv_t,
