@@ -93,7 +93,7 @@ def main() -> None:
     m, n_steps, dt = args.population, 1000, 0.01
     n_single = 5 if args.quick else 25
     n_instance = 5_000 if args.quick else 20_000
-    repeat = 2 if args.quick else 3
+    repeat = 5 if args.quick else 7  # the compiled runs are cheap: more samples, less noise
     repeat_v = 2 if args.quick else 3
     lim, plant = ServoLimits(max_rate=6.0), ServoLag(0.04)
     speedups, speedups_v = {}, {}

@@ -2,8 +2,9 @@
 
 The CPG core: :class:`CpgNetwork` (amplitude-controlled phase oscillators on a
 :class:`CouplingGraph`), compiled fixed-step :class:`Simulator` runs, batch evaluation,
-an adaptive reference, and the compile-and-cache path :func:`compile_function` that every
-controller of the toolkit goes through.
+an adaptive reference, the compile-and-cache path :func:`compile_function` that every
+controller of the toolkit goes through, population-major SIMD kernels
+(:class:`PopulationKernel`) and phase-locking sweeps (:meth:`CpgNetwork.sweep`).
 """
 
 from .compile import (
@@ -33,6 +34,8 @@ from .graph import (
     star,
 )
 from .integrate import METHODS, Simulator, Trajectory, discrete_step, reference_solution
+from .population import PopulationKernel, PopulationOptions
+from .sweep import SweepResult, numpy_sweep
 
 __all__ = [
     "METHODS",
@@ -48,7 +51,10 @@ __all__ = [
     "NetworkError",
     "OscillatorError",
     "ParameterError",
+    "PopulationKernel",
+    "PopulationOptions",
     "Simulator",
+    "SweepResult",
     "Trajectory",
     "cache_dir",
     "chain",
@@ -57,6 +63,7 @@ __all__ = [
     "discrete_step",
     "find_compiler",
     "from_connection_graph",
+    "numpy_sweep",
     "oscillator_function",
     "reference_solution",
     "resolve_biases",
