@@ -97,7 +97,12 @@ def main() -> None:
     repeat_v = 2 if args.quick else 3
     lim, plant = ServoLimits(max_rate=6.0), ServoLag(0.04)
     speedups, speedups_v = {}, {}
-    print(f"# load average at start: {os.getloadavg()[0]:.2f}")
+    from oscillators.population import PopulationOptions
+
+    print(
+        f"# load average at start: {os.getloadavg()[0]:.2f}; population kernel threads: "
+        f"{PopulationOptions().threads_for(m, n_steps)} (auto)"
+    )
     for name, c in controllers().items():
         ps = population(c, m)
         c.simulate(ps, 100, dt, lim, plant)  # compile the population kernels

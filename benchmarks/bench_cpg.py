@@ -201,7 +201,10 @@ def sweep_benchmark(quick: bool, opts: CompileOptions) -> None:
     popts = PopulationOptions(compile=opts)
     duration, dt = 20.0, 0.01
     n_steps = int(round(duration / dt))
-    print(f"# sweep: load average before {os.getloadavg()[0]:.2f}")
+    print(
+        f"# sweep: load average before {os.getloadavg()[0]:.2f}; kernel threads "
+        f"{popts.threads_for(len(ps), n_steps)} (auto)"
+    )
     t0 = time.perf_counter()
     net.sweep(ps[:64], x0, duration=dt * 10, options=popts)  # generate + compile
     build = time.perf_counter() - t0
