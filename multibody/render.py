@@ -3,15 +3,15 @@
 Examples
 --------
 ``python -m multibody.render ybot --duration 3s -o ybot.gif``
-``python -m multibody.render path/to/robot.toml --duration 2 --still -o frames/``
+``python -m multibody.render path/to/robot.toml --duration 2s --still -o frames/``
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 
+import loco_io
 from multibody._contact import CONTACT_MODELS
 from multibody._gaits import SineGait, demo_gait
 from multibody._loader import load_morphology
@@ -21,19 +21,11 @@ from multibody.errors import MultibodyError, SettingsError
 
 
 def parse_duration(text: str) -> float:
-    """``"3s"``, ``"3 s"``, ``"2.5"`` or ``"500ms"`` -> seconds."""
-    t = text.strip().lower().replace(" ", "")
-    scale = 1.0
-    if t.endswith("ms"):
-        t, scale = t[:-2], 1e-3
-    elif t.endswith("s"):
-        t = t[:-1]
+    """``"3s"``, ``"500ms"``, ``"2min"`` -> seconds (> 0), in the syntax of every CLI."""
     try:
-        value = float(t) * scale
-    except ValueError:
-        raise SettingsError(
-            f"--duration: cannot read {text!r} as a time (e.g. 3s, 500ms)"
-        ) from None
+        value = loco_io.parse_duration(text, "--duration")
+    except loco_io.DurationError as exc:
+        raise SettingsError(str(exc)) from None
     if not value > 0:
         raise SettingsError(f"--duration must be > 0 s, got {text!r}")
     return value
@@ -41,7 +33,7 @@ def parse_duration(text: str) -> float:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
-    ap = argparse.ArgumentParser(
+    ap = loco_io.ArgumentParser(
         prog="python -m multibody.render",
         description="Simulate a robot configuration and render it to a GIF, MP4 or PNG frames.",
     )
@@ -49,8 +41,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("-o", "--output", required=True, help="clip.gif, clip.mp4 or a folder")
     ap.add_argument("--duration", default="3s", help="simulated time, e.g. 3s (default 3s)")
     ap.add_argument("--still", action="store_true", help="zero set-points instead of a gait")
-    ap.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
-    ap.add_argument("--cof", type=float, default=0.8, help="ground friction coefficient")
+    ap.add_argument(
+        "--fps", type=loco_io.integer_argument(1), default=20, help="frames per second (default 20)"
+    )
+    ap.add_argument(
+        "--cof", type=loco_io.number_argument(0.0), default=0.8,
+        help="ground friction coefficient (default 0.8)",
+    )
     ap.add_argument("--contact", default="default", choices=CONTACT_MODELS.names())
     args = ap.parse_args(argv)
     try:

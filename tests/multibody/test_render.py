@@ -98,7 +98,7 @@ def test_command_line_renders_a_clip(tmp_path, capsys):
     assert "unknown morphology 'nobot'" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize(("text", "value"), [("3s", 3.0), ("2.5", 2.5), ("500ms", 0.5)])
+@pytest.mark.parametrize(("text", "value"), [("3s", 3.0), ("2.5s", 2.5), ("500ms", 0.5)])
 def test_parse_duration(text, value):
     assert parse_duration(text) == pytest.approx(value)
 
@@ -106,5 +106,9 @@ def test_parse_duration(text, value):
 def test_parse_duration_rejects_nonsense():
     with pytest.raises(SettingsError, match="'three'"):
         parse_duration("three")
-    with pytest.raises(SettingsError, match="> 0"):
+    with pytest.raises(SettingsError, match="negative"):
         parse_duration("-1s")
+    with pytest.raises(SettingsError, match="> 0"):
+        parse_duration("0s")
+    with pytest.raises(SettingsError, match="accepted forms"):
+        parse_duration("2.5")  # a bare number: the unit is required, as in every CLI
