@@ -1,4 +1,4 @@
-"""Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
+"""Exudyn multibody models of Y1 and YaMoR modular robots and the HOAP-3 humanoid, as data."""
 
 import multibody._exudyn  # noqa: F401  (first: Exudyn's fast build)
 from multibody._contact import CONTACT_MODELS
@@ -12,6 +12,18 @@ from multibody._gaits import (
     parse_gait_set,
     run_gait,
     validation_gaits,
+)
+from multibody._humanoid_build import FallLimits, HumanoidSim, build_humanoid, humanoid_settings
+from multibody._humanoid_model import (
+    HUMANOIDS,
+    FootSpec,
+    HumanoidBody,
+    HumanoidJoint,
+    HumanoidModel,
+    MassPiece,
+    builtin_humanoids,
+    load_humanoid,
+    parse_humanoid,
 )
 from multibody._icf import IcfResult, icf_experiment
 from multibody._loader import (
@@ -31,6 +43,19 @@ from multibody._sim import RobotSim, build_robot
 from multibody.errors import MorphologyError, MultibodyError, SettingsError, SimulationDiverged
 
 __all__ = [
+    "HUMANOIDS",
+    "FallLimits",
+    "FootSpec",
+    "HumanoidBody",
+    "HumanoidJoint",
+    "HumanoidModel",
+    "HumanoidSim",
+    "MassPiece",
+    "build_humanoid",
+    "builtin_humanoids",
+    "humanoid_settings",
+    "load_humanoid",
+    "parse_humanoid",
     "CONTACT_MODELS",
     "CONTACT_PRESETS",
     "GAITS",
