@@ -67,7 +67,7 @@ class WalkPlan:
     n_steps: int = 12
     pelvis_height: float = 0.23
     foot_y: float = 0.045
-    zmp_inset: float = 0.0
+    zmp_inset: float = 0.015
     crouch_time: float = 1.0
     settle_time: float = 0.5
     end_time: float = 1.0
