@@ -14,6 +14,15 @@ from multibody._gaits import (
     validation_gaits,
 )
 from multibody._humanoid_build import FallLimits, HumanoidSim, build_humanoid, humanoid_settings
+from multibody._humanoid_gait import (
+    LEG_ORDER,
+    ReferenceGait,
+    WalkPlan,
+    WalkResult,
+    inside_polygon,
+    plan_walk,
+    run_trajectory,
+)
 from multibody._humanoid_model import (
     HUMANOIDS,
     FootSpec,
@@ -26,6 +35,7 @@ from multibody._humanoid_model import (
     parse_humanoid,
 )
 from multibody._icf import IcfResult, icf_experiment
+from multibody._leg_kinematics import LegGeometry, leg_fk, leg_ik
 from multibody._loader import (
     MORPHOLOGIES,
     builtin_morphologies,
@@ -40,10 +50,23 @@ from multibody._render import Recording, RenderSettings, render_clip, save_anima
 from multibody._sensors import PotentiometerModel, Sensors
 from multibody._settings import CONTACT_PRESETS, ContactSettings, SimSettings, SolverSettings
 from multibody._sim import RobotSim, build_robot
+from multibody._zmp_preview import PreviewSettings, ZmpPreview
 from multibody.errors import MorphologyError, MultibodyError, SettingsError, SimulationDiverged
 
 __all__ = [
     "HUMANOIDS",
+    "LEG_ORDER",
+    "LegGeometry",
+    "PreviewSettings",
+    "ReferenceGait",
+    "WalkPlan",
+    "WalkResult",
+    "ZmpPreview",
+    "inside_polygon",
+    "leg_fk",
+    "leg_ik",
+    "plan_walk",
+    "run_trajectory",
     "FallLimits",
     "FootSpec",
     "HumanoidBody",

@@ -138,7 +138,8 @@ class ReferenceGait:
         for side in self.support[k]:
             a = self.ankles[side][k]
             cx = a[0] + fwd
-            pts += [(cx + sx * length / 2, a[1] + sy * width / 2) for sx in (-1, 1) for sy in (-1, 1)]
+            pts += [(cx + sx * length / 2, a[1] + sy * width / 2)
+                    for sx in (-1, 1) for sy in (-1, 1)]  # fmt: skip
         return _convex_hull(np.array(pts))
 
     def steady_window(self, n_periods: int = 2) -> tuple[float, float]:
@@ -184,8 +185,10 @@ def _convex_hull(p: np.ndarray) -> np.ndarray:
 
 
 def inside_polygon(point: np.ndarray, hull: np.ndarray, margin: float = 0.0) -> bool:
-    """Whether ``point`` lies in the counter-clockwise convex ``hull`` at least ``margin``
-    (m) from every edge."""
+    """Whether ``point`` lies in the counter-clockwise convex ``hull``.
+
+    It must be at least ``margin`` (m) inside every edge.
+    """
     n = len(hull)
     for i in range(n):
         a, b = hull[i], hull[(i + 1) % n]
@@ -226,8 +229,11 @@ def _footsteps(plan: WalkPlan, t: np.ndarray, x0: float):
 
 
 def _zmp_reference(plan: WalkPlan, t: np.ndarray, land, x0: float, fwd: float) -> np.ndarray:
-    """ZMP reference (x, y): between the feet standing, on the support sole in single support,
-    moved linearly over each double support."""
+    """ZMP reference (x, y).
+
+    Between the feet standing, on the support sole in single support (``zmp_inset`` inside
+    its centre), moved linearly over each double support.
+    """
     y = {"r": -plan.foot_y + plan.zmp_inset, "l": plan.foot_y - plan.zmp_inset}
     # key points: (time, x, y)
     keys = [(0.0, x0 + fwd, 0.0), (plan.walk_start, x0 + fwd, 0.0)]
@@ -239,7 +245,8 @@ def _zmp_reference(plan: WalkPlan, t: np.ndarray, land, x0: float, fwd: float) -
         keys += [(t0 + plan.double_support, *p), (t0 + plan.step_time, *p)]
         feet[side] = x_to
     t_last = plan.walk_start + len(land) * plan.step_time
-    keys += [(t_last + plan.double_support, feet["r"] + fwd, 0.0), (t[-1] + 1.0, feet["r"] + fwd, 0.0)]
+    end = feet["r"] + fwd
+    keys += [(t_last + plan.double_support, end, 0.0), (t[-1] + 1.0, end, 0.0)]
     kt = np.array([k[0] for k in keys])
     return np.column_stack([np.interp(t, kt, [k[1] for k in keys]),
                             np.interp(t, kt, [k[2] for k in keys])])  # fmt: skip

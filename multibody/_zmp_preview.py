@@ -95,7 +95,9 @@ class ZmpPreview:
         """Preview samples."""
         return self.g_p.size
 
-    def track(self, zmp_ref: np.ndarray, x0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def track(
+        self, zmp_ref: np.ndarray, x0: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Centre-of-mass states and ZMP along a reference, per axis.
 
         Parameters
