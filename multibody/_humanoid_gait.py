@@ -66,7 +66,7 @@ class WalkPlan:
     step_height: float = 0.02
     n_steps: int = 12
     pelvis_height: float = 0.23
-    foot_y: float = 0.045
+    foot_y: float = 0.040
     zmp_inset: float = 0.015
     crouch_time: float = 1.0
     settle_time: float = 0.5

@@ -264,7 +264,7 @@ class _Where:
         """Line of ``key`` in the ``index``-th ``[[header]]`` (or ``[header]``) table."""
         n, start = -1, None
         for k, raw in enumerate(self.lines):
-            s = raw.strip()
+            s = raw.split("#")[0].strip()
             if s in (f"[[{header}]]", f"[{header}]"):
                 n += 1
                 if n == index:
@@ -275,7 +275,7 @@ class _Where:
         if key is None:
             return start + 1
         for k in range(start + 1, len(self.lines)):
-            s = self.lines[k].strip()
+            s = self.lines[k].split("#")[0].strip()
             if s.startswith("[") and not s.startswith(f"[[{header}."):
                 break
             if s.split("=")[0].strip() == key:
@@ -302,10 +302,12 @@ def _vec3(value, where: str, positive: bool = False) -> tuple[float, float, floa
     return tuple(_num(v, where, positive) for v in value)  # type: ignore[return-value]
 
 
-def _unknown(table: dict, allowed: set, where: str) -> None:
+def _unknown(table: dict, allowed: set, where) -> None:
+    """Raise for a key not in ``allowed``; ``where(key)`` is the message prefix."""
     extra = sorted(set(table) - allowed)
     if extra:
-        raise MorphologyError(f"{where}: unknown key {extra[0]!r}; allowed: {sorted(allowed)}")
+        key = extra[0]
+        raise MorphologyError(f"{where(key)}: unknown key {key!r}; allowed: {sorted(allowed)}")
 
 
 def parse_humanoid(text: str, source: str = "<memory>") -> HumanoidModel:
@@ -315,7 +317,7 @@ def parse_humanoid(text: str, source: str = "<memory>") -> HumanoidModel:
     except tomllib.TOMLDecodeError as exc:
         raise MorphologyError(f"{source}: not valid TOML ({exc})") from None
     w = _Where(text, source)
-    _unknown(data, _TOP_KEYS, f"{source}: top level")
+    _unknown(data, _TOP_KEYS, lambda k: f"{source}: top level")
     for key in ("name", "bodies", "joints", "foot", "servos", "dimensions"):
         if key not in data:
             raise MorphologyError(f"{source}: missing required key {key!r}")
@@ -331,7 +333,7 @@ def parse_humanoid(text: str, source: str = "<memory>") -> HumanoidModel:
     foot = _parse_foot(data["foot"], w)
     servo = _parse_servo(data["servos"], w)
     contact = dict(data.get("contact", {}))
-    _unknown(contact, _CONTACT_KEYS, w("contact", 0, next(iter(contact), ""), "contact"))
+    _unknown(contact, _CONTACT_KEYS, lambda k: w("contact", 0, k, "contact"))
     for k, v in contact.items():
         if k != "impact_model":
             _num(v, w("contact", 0, k, f"contact.{k}"), positive=k == "stiffness")
@@ -360,7 +362,7 @@ def _parse_bodies(raw, w: _Where) -> list[HumanoidBody]:
         raise MorphologyError(f"{w.source}: bodies must be a non-empty array of tables")
     out, seen = [], set()
     for i, b in enumerate(raw):
-        _unknown(b, {"name", "parent", "pieces"}, w("bodies", i, "name", f"bodies[{i}]"))
+        _unknown(b, {"name", "parent", "pieces"}, lambda k: w("bodies", i, k, f"bodies[{i}]"))  # noqa: B023
         name = b.get("name")
         if not isinstance(name, str) or not name:
             raise MorphologyError(f"{w('bodies', i, 'name')}: a body needs a name")
@@ -372,7 +374,8 @@ def _parse_bodies(raw, w: _Where) -> list[HumanoidBody]:
             # the pieces' lines: the k-th [[bodies.pieces]] after this body's header
             idx = sum(len(x.get("pieces", [])) for x in raw[:i]) + k
             loc = f"bodies[{i}].pieces[{k}]"
-            _unknown(p, {"name", "mass", "com", "inertia"}, w("bodies.pieces", idx, "name", loc))
+            _unknown(p, {"name", "mass", "com", "inertia"},
+                     lambda k: w("bodies.pieces", idx, k, loc))  # noqa: B023
             pieces.append(MassPiece(
                 name=str(p.get("name", f"piece{k}")),
                 mass=_num(p.get("mass"), w("bodies.pieces", idx, "mass", f"{loc}.mass")),
@@ -394,7 +397,7 @@ def _parse_joints(raw, bodies: list[str], w: _Where) -> list[HumanoidJoint]:
     out = []
     for i, j in enumerate(raw):
         keys = {"name", "parent", "child", "axis", "position", "range_deg"}
-        _unknown(j, keys, w("joints", i, "name", f"joints[{i}]"))
+        _unknown(j, keys, lambda k: w("joints", i, k, f"joints[{i}]"))  # noqa: B023
         for k in sorted(keys):
             if k not in j:
                 raise MorphologyError(f"{w('joints', i, 'name')}: missing key {k!r}")
@@ -422,7 +425,7 @@ def _parse_joints(raw, bodies: list[str], w: _Where) -> list[HumanoidJoint]:
         for role in LEG_ROLES:
             if f"{side}_{role}" not in names:
                 raise MorphologyError(
-                    f"{w.source}: joints: missing leg joint {side}_{role!r} (each leg drives "
+                    f"{w.source}: joints: missing leg joint '{side}_{role}' (each leg drives "
                     f"{', '.join(LEG_ROLES)})"
                 )
     return out
@@ -455,7 +458,7 @@ def _check_tree(bodies: list[HumanoidBody], joints: list[HumanoidJoint], w: _Whe
 
 
 def _parse_foot(raw, w: _Where) -> FootSpec:
-    _unknown(raw, _FOOT_KEYS, w("foot", 0, next(iter(raw), ""), "foot"))
+    _unknown(raw, _FOOT_KEYS, lambda k: w("foot", 0, k, "foot"))
     for k in _FOOT_KEYS:
         if k not in raw:
             raise MorphologyError(f"{w('foot', 0, k, 'foot')}: missing key {k!r}")
@@ -476,7 +479,7 @@ def _parse_servo(raw, w: _Where) -> ServoSpec:
     if "leg" not in raw:
         raise MorphologyError(f"{w.source}: servos.leg is required")
     s = raw["leg"]
-    _unknown(s, _SERVO_KEYS, w("servos.leg", 0, next(iter(s), ""), "servos.leg"))
+    _unknown(s, _SERVO_KEYS, lambda k: w("servos.leg", 0, k, "servos.leg"))
     v = {}
     for k in sorted(_SERVO_KEYS):
         if k not in s:

@@ -1,0 +1,80 @@
+"""HOAP-3 reference walk: the cart-table preview servo, the plan's ZMP, walking the model."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from multibody import (
+    PreviewSettings,
+    SettingsError,
+    WalkPlan,
+    ZmpPreview,
+    build_humanoid,
+    inside_polygon,
+    load_humanoid,
+    plan_walk,
+    run_trajectory,
+)
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_humanoid("hoap3")
+
+
+@pytest.fixture(scope="module")
+def gait(model):
+    return plan_walk(model, WalkPlan(n_steps=6))
+
+
+def test_preview_servo_reaches_a_step_without_steady_error_and_obeys_the_cart_table():
+    zp = ZmpPreview(PreviewSettings(dt=0.01, z_c=0.28))
+    n = 400
+    ref = np.where(np.arange(n) < 150, 0.0, 0.05)
+    states, zmp = zp.track(ref)
+    # the cart-table output equation, independently: p = c - z_c / g c''
+    np.testing.assert_allclose(zmp, states[:, 0] - 0.28 / 9.81 * states[:, 2], atol=1e-12)
+    assert abs(states[-1, 0] - 0.05) < 1e-4 and abs(states[-1, 1]) < 1e-3
+    # preview: the CoM starts moving before the reference steps
+    assert states[140, 0] > 1e-3
+    assert np.all(np.isfinite(zp.g_p)) and abs(zp.g_p[-1]) < 1e-2 * abs(zp.g_p).max()
+
+
+def test_bad_preview_and_plan_settings_are_clear():
+    with pytest.raises(SettingsError, match="PreviewSettings.z_c must be > 0"):
+        PreviewSettings(z_c=0.0)
+    with pytest.raises(SettingsError, match="WalkPlan.double_support must be in"):
+        WalkPlan(double_support=0.7)
+
+
+def test_planned_zmp_stays_inside_the_support_polygon(gait):
+    margin = 2e-3  # m
+    for k in range(gait.t.size):
+        hull = gait.support_polygon(k)
+        assert inside_polygon(gait.zmp[k], hull, margin), (gait.t[k], gait.zmp[k], hull)
+    # and it tracks its reference: mean error under 3 mm
+    assert np.mean(np.linalg.norm(gait.zmp - gait.zmp_ref, axis=1)) < 3e-3
+
+
+def test_plan_moves_the_feet_by_the_step_length_and_the_joints_stay_in_range(model, gait):
+    p = gait.plan
+    for side in "rl":
+        a = gait.ankles[side]
+        assert a[-1, 0] == pytest.approx(p.n_steps * p.step_length, abs=1e-9)
+        assert a[:, 2].max() == pytest.approx(model.dimensions["leg_link4"] + p.step_height,
+                                              abs=1e-3)  # fmt: skip
+    lo = np.array([j.q_min for j in model.joints])
+    hi = np.array([j.q_max for j in model.joints])
+    assert np.all(gait.q >= lo) and np.all(gait.q <= hi)
+    assert np.all(gait.q[0] == 0.0)  # starts from the standing pose
+
+
+def test_reference_walk_walks_the_model(model, gait):
+    sim = build_humanoid(model)
+    p = gait.plan
+    r = run_trajectory(sim, gait.at, p.duration, window=(p.walk_start, p.duration))
+    assert not r.fell
+    expected = p.n_steps * p.step_length  # the feet's planned advance
+    assert r.distance == pytest.approx(expected, rel=0.15)
+    assert abs(r.pelvis[-1, 1]) < 0.03  # no large sideways drift
