@@ -206,7 +206,7 @@ def gene_space(features: Features | None = None):
     """The 55 genes and their search ranges.
 
     A narrowed version of the layout's bounds, standing for the thesis's Table 4.6: period
-    0.3-2 s, amplitudes +-0.4 rad, offsets +-0.6 rad, phases 0-2 s, the period ratios held
+    0.3-2 s, amplitudes +-0.4 rad, offsets +-0.6 rad (knee 0-1.2 rad), phases 0-2 s, the period ratios held
     at 1, the rest the layout's own bounds.
     """
     from cosim.evolution import GeneSpace
@@ -220,7 +220,7 @@ def gene_space(features: Features | None = None):
         elif base in ("A_up", "A_down"):
             low[i], high[i] = -0.4, 0.4
         elif base == "B":
-            low[i], high[i] = -0.6, 0.6
+            low[i], high[i] = (0.0, 1.2) if "knee" in name else (-0.6, 0.6)
         elif base == "D":
             low[i], high[i] = 1.0 - 1e-9, 1.0 + 1e-9
         elif base == "C":
