@@ -295,9 +295,48 @@ class HumanoidSim:
         t[:3, 3] = self.mbs.GetNodeOutput(nd, _OV.Position)
         return t
 
-    def body_poses(self) -> dict[str, np.ndarray]:
-        """World poses of every body (:meth:`body_pose`)."""
-        return {b: self.body_pose(b) for b in self.model.body_names}
+    def body_poses(self) -> np.ndarray:
+        """World poses of every body, shape (n_bodies, 4, 4), in ``model.body_names`` order."""
+        return np.array([self.body_pose(b) for b in self.model.body_names])
+
+    @property
+    def morphology(self) -> HumanoidModel:
+        """The model (named like a morphology, for :class:`multibody.Recording`)."""
+        return self.model
+
+    def marker_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation and position (m) of the trunk frame (the pose marker)."""
+        return self.trunk_pose()
+
+    def block_geometry(self) -> tuple[tuple[int, np.ndarray, int, tuple[float, ...]], ...]:
+        """Drawable boxes per body for :class:`multibody.Recording`: (body index, vertices in
+        the body frame (m), 0, RGB); sizes are for drawing only."""
+        m = self.model
+        d = m.dimensions
+        f = m.foot
+        sign = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
+
+        def box(centre, size):
+            return np.asarray(centre) + 0.5 * sign * np.asarray(size)
+
+        shapes = {
+            "trunk": [((-0.01, 0.0, 0.11), (0.09, 0.15, 0.16), (0.55, 0.6, 0.75)),
+                      ((0.0, 0.0, 0.27), (0.09, 0.08, 0.09), (0.75, 0.75, 0.8)),
+                      ((0.0, -0.111, 0.09), (0.04, 0.04, 0.17), (0.5, 0.55, 0.7)),
+                      ((0.0, 0.111, 0.09), (0.04, 0.04, 0.17), (0.5, 0.55, 0.7))],
+            "thigh": [((0.0, 0.0, -d["leg_link2"] / 2), (0.045, 0.04, d["leg_link2"]),
+                       (0.35, 0.45, 0.7))],
+            "shank": [((0.0, 0.0, -d["leg_link3"] / 2), (0.04, 0.035, d["leg_link3"]),
+                       (0.3, 0.4, 0.65))],
+            "foot": [((f.forward, 0.0, -d["leg_link4"] + 0.006), (f.length, f.width, 0.012),
+                      (0.25, 0.25, 0.3))],
+        }  # fmt: skip
+        out = []
+        for bi, name in enumerate(m.body_names):
+            key = name if name == "trunk" else name.split("_", 1)[1]
+            for c, size, colour in shapes.get(key, []):
+                out.append((bi, box(c, size), 0, colour))
+        return tuple(out)
 
     def com(self) -> np.ndarray:
         """Whole-body centre of mass, m."""
