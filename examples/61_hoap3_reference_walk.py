@@ -5,8 +5,8 @@ Stands for the cart-table trajectories the thesis took from Monje et al. (its Fi
 support sole, the centre of mass from the preview servo (python-control ``dlqr``, preview
 1.6 s), the 10 leg joints from the analytic IK. Plots the plan (``plan.png``: ZMP, reference
 and CoM, lateral and forward), the joint trajectories (``joints.png``, right and left leg)
-and walks the model 10 times with perturbed starts (joint angles +-1 deg, a start velocity of
-up to 2 cm/s in x and y): success rate and speed (``runs.csv``, ``summary.json``).
+and walks the model 10 times with perturbed starts (joint angles SD 0.5 deg, start
+velocity up to 2 cm/s in x and y): success rate and speed (``runs.csv``, ``summary.json``).
 
 Run: python examples/61_hoap3_reference_walk.py [--short] [--out DIR]
 (full: 12 steps, 10 runs, ~1 min; short: 6 steps, 2 runs, ~15 s)
@@ -25,21 +25,9 @@ from multibody import (
     build_humanoid,
     inside_polygon,
     load_humanoid,
+    perturbed_runs,
     plan_walk,
-    run_trajectory,
 )
-
-
-def perturbed_runs(sim, q_of_t, duration, window, n_runs, seed=0):
-    """Walk ``n_runs`` times from perturbed starts; a list of WalkResult."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n_runs):
-        q0 = rng.normal(0.0, np.radians(0.5), sim.n_joints).clip(-np.radians(1), np.radians(1))
-        v0 = np.array([*rng.uniform(-0.02, 0.02, 2), 0.0])
-        out.append(run_trajectory(sim, q_of_t, duration, window=window, q0=q0,
-                                  base_velocity=v0, record=False))  # fmt: skip
-    return out
 
 
 def run(out_dir: str | Path, short: bool = False) -> dict:

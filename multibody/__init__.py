@@ -20,6 +20,7 @@ from multibody._humanoid_gait import (
     WalkPlan,
     WalkResult,
     inside_polygon,
+    perturbed_runs,
     plan_walk,
     run_trajectory,
 )
@@ -65,6 +66,7 @@ __all__ = [
     "inside_polygon",
     "leg_fk",
     "leg_ik",
+    "perturbed_runs",
     "plan_walk",
     "run_trajectory",
     "FallLimits",

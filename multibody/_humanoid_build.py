@@ -309,8 +309,10 @@ class HumanoidSim:
         return self.trunk_pose()
 
     def block_geometry(self) -> tuple[tuple[int, np.ndarray, int, tuple[float, ...]], ...]:
-        """Drawable boxes per body for :class:`multibody.Recording`: (body index, vertices in
-        the body frame (m), 0, RGB); sizes are for drawing only."""
+        """Drawable boxes per body for :class:`multibody.Recording`.
+
+        Tuples (body index, vertices in the body frame (m), 0, RGB); sizes for drawing only.
+        """
         m = self.model
         d = m.dimensions
         f = m.foot

@@ -383,3 +383,28 @@ def run_trajectory(
     length = window[1] - window[0]
     return WalkResult(fell, sim.fall_time, dist, dist / length if length > 0 else 0.0, window,
                       np.array(ts), np.array(pel), np.array(qs), np.array(qr), cpu)  # fmt: skip
+
+
+def perturbed_runs(
+    sim: HumanoidSim,
+    q_of_t: Callable[[float], np.ndarray],
+    duration: float,
+    window: tuple[float, float],
+    n_runs: int = 10,
+    seed: int = 0,
+    q_sd: float = math.radians(0.5),
+    v_max: float = 0.02,
+) -> list[WalkResult]:
+    """Walk ``n_runs`` times from perturbed starts (success rate, speed spread).
+
+    Each start adds normal noise (SD ``q_sd`` rad, clipped at 2 SD) to the joint angles and a
+    uniform horizontal velocity of up to ``v_max`` m/s per axis to every body.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n_runs):
+        q0 = rng.normal(0.0, q_sd, sim.n_joints).clip(-2 * q_sd, 2 * q_sd)
+        v0 = np.array([*rng.uniform(-v_max, v_max, 2), 0.0])
+        out.append(run_trajectory(sim, q_of_t, duration, window=window, q0=q0,
+                                  base_velocity=v0, record=False))  # fmt: skip
+    return out
