@@ -188,26 +188,39 @@ def run_waveform(p55: np.ndarray, duration: float = 10.0, ramp: float = RAMP_S,
                           q0=q_noise, base_velocity=base_velocity)  # fmt: skip
 
 
-def evaluate_genome(genome: np.ndarray, duration: float = 10.0) -> float:
-    """Fitness of a 55-vector: forward distance (m) after the crescendo.
+def evaluate_genome(genome: np.ndarray, duration: float = 10.0 + RAMP_S) -> float:
+    """Fitness of a 55-vector: horizontal distance (m) from start to end after the crescendo.
 
-    0 when HOAP-3 falls or the simulation diverges, and never negative.
+    SPEC's distance start -> end in any direction (the forward speed is reported apart);
+    0 when HOAP-3 falls or the simulation diverges, so a robot that stays up scores > 0.
     """
     from multibody import SimulationDiverged
 
     try:
-        r = run_waveform(np.asarray(genome, dtype=float), duration)
+        r = run_waveform(np.asarray(genome, dtype=float), duration, record=True)
     except SimulationDiverged:
         return 0.0
-    return max(0.0, r.distance)
+    if r.fell or r.pelvis.shape[0] == 0:
+        return 0.0
+    k0 = int(np.searchsorted(r.t, RAMP_S))
+    return float(np.linalg.norm(r.pelvis[-1, :2] - r.pelvis[min(k0, len(r.t) - 1), :2]))
+
+
+#: Centre and half-width (rad) of the offset genes per joint kind: a knees-bent stance.
+_OFFSETS = {"roll": (0.0, 0.03), "hip": (-0.35, 0.05), "knee": (0.8, 0.1), "ankle": (-0.45, 0.05)}
 
 
 def gene_space(features: Features | None = None):
     """The 55 genes and their search ranges.
 
-    A narrowed version of the layout's bounds, standing for the thesis's Table 4.6: period
-    0.3-2 s, amplitudes +-0.4 rad, offsets +-0.6 rad (knee 0-1.2 rad), phases 0-2 s, the period ratios held
-    at 1, the rest the layout's own bounds.
+    Narrowed from the layout's bounds by the kinematics (the thesis did the same, its Table
+    4.6): period 0.4-1.5 s; amplitudes +-0.06 rad on the rolls, +-0.15 rad on the pitches;
+    offsets around the reference walk's knees-bent stance (knee 0.8 +- 0.1 rad, hip pitch
+    -0.35 +- 0.05 rad, ankle pitch -0.45 +- 0.05 rad, rolls 0 +- 0.03 rad: with independent
+    offsets over wide ranges the soles are not flat and none of 20 random candidates stayed
+    up); phases 0-2 s; period ratios held at 1; the shape features on the layout's own
+    bounds. A good part of the random candidates stays up (``docs/hoap3.md``), so the seeded
+    first generation is affordable.
     """
     from cosim.evolution import GeneSpace
 
@@ -215,12 +228,14 @@ def gene_space(features: Features | None = None):
     low, high = walk.layout.bounds()
     for i, name in enumerate(walk.layout.names):
         base = name.split("[")[0]
+        kind = "roll" if "roll" in name else name.split("[r_")[-1].split("_")[0]
         if name == "T":
-            low[i], high[i] = 0.3, 2.0
+            low[i], high[i] = 0.4, 1.5
         elif base in ("A_up", "A_down"):
-            low[i], high[i] = -0.4, 0.4
+            low[i], high[i] = (-0.06, 0.06) if kind == "roll" else (-0.15, 0.15)
         elif base == "B":
-            low[i], high[i] = (0.0, 1.2) if "knee" in name else (-0.6, 0.6)
+            c, w = _OFFSETS[kind]
+            low[i], high[i] = c - w, c + w
         elif base == "D":
             low[i], high[i] = 1.0 - 1e-9, 1.0 + 1e-9
         elif base == "C":
