@@ -219,8 +219,8 @@ def gene_space(features: Features | None = None):
     -0.35 +- 0.05 rad, ankle pitch -0.45 +- 0.05 rad, rolls 0 +- 0.03 rad: with independent
     offsets over wide ranges the soles are not flat and none of 20 random candidates stayed
     up); phases 0-2 s; period ratios held at 1; the shape features on the layout's own
-    bounds. A good part of the random candidates stays up (``docs/hoap3.md``), so the seeded
-    first generation is affordable.
+    bounds. 9 of 16 random candidates stayed up for 8 s (``docs/notes/hoap3-model.md``), so
+    the seeded first generation is affordable.
     """
     from cosim.evolution import GeneSpace
 
