@@ -184,6 +184,14 @@ def add_corner_contact(
     ``cof`` is the Coulomb coefficient of friction against the ground.
     """
     mk = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body, localPosition=list(local)))
+    return add_sphere_contact(mbs, ground_marker, mk, cs, cof)
+
+
+def add_sphere_contact(
+    mbs, ground_marker: int, marker: int, cs: ContactSettings, cof: float
+) -> int:
+    """Add a contact sphere at an existing rigid ``marker`` against the ground; its index."""
+    mk = marker
     nd = mbs.AddNode(
         eii.NodeGenericData(numberOfDataCoordinates=4, initialCoordinates=[0.1, 0.0, 0.0, 0.0])
     )
