@@ -68,12 +68,14 @@ def eval_speedup(n: int, duration: float) -> tuple[float, float, float]:
     """(CPU-balance speedup, wall speedup, evaluations per wall s on Dask)."""
     from dask.distributed import Client, LocalCluster
 
-    from cosim.hoap3 import fit_reference
+    from cosim.hoap3 import fit_reference, walking_controller
 
     gait = plan_walk(load_humanoid("hoap3"), WalkPlan(n_steps=8))
     base = fit_reference(gait, n_periods=1, n_starts=3).vector
     rng = np.random.default_rng(0)
-    genomes = [base * (1 + 0.02 * rng.standard_normal(base.size)) for _ in range(n)]
+    lo, hi = walking_controller().layout.bounds()
+    genomes = [np.clip(base * (1 + 0.02 * rng.standard_normal(base.size)), lo, hi)
+               for _ in range(n)]  # fmt: skip
     w0 = time.perf_counter()
     serial = [_task(g, duration) for g in genomes]
     wall_serial = time.perf_counter() - w0
