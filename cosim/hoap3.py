@@ -111,8 +111,12 @@ def fit_reference(gait: ReferenceGait, features: Features | None = None, n_perio
     names = walking_joint_names()
     fits: dict[str, WaveformFit] = {}
     for name in names:
+        # the ankle roll reuses the hip roll's offset; the two mirror each other, so the one
+        # offset that serves both is 0 (else a fit that moves its mean into the offset, e.g.
+        # with square lobes, leaves the ankle roll off by twice that offset)
+        fixed = {"B": 0.0} if name.endswith("hip_roll") else None
         fits[name] = fit_waveform(t, gait.joint(name)[sel], features, period=period,
-                                  n_starts=n_starts, seed=seed)  # fmt: skip
+                                  fixed=fixed, n_starts=n_starts, seed=seed)  # fmt: skip
     walk = walking_controller(features)
     values = {"T": period}
     for j in LEG_JOINTS[:4]:
