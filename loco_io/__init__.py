@@ -5,7 +5,9 @@
 - :mod:`loco_io.durations`: ``50ms``, ``0.05s``, ``2min`` to seconds, for CLIs and files;
 - :mod:`loco_io.checks`: before a run, can its output be written and does it fit in memory;
 - :mod:`loco_io.arguments`: argparse types for bounded integers and finite numbers, and
-  negative values such as ``-5ms`` read as values.
+  negative values such as ``-5ms`` read as values;
+- :mod:`loco_io.cli`: the argument parser of every ``python -m`` entry (one-line errors);
+- :mod:`loco_io.files`: reading input files with errors that name the file.
 
 It imports no other project package, so :mod:`oscillators`, :mod:`multibody`,
 :mod:`identification`, :mod:`hardware` and :mod:`cosim` may all import it.
@@ -25,12 +27,28 @@ from loco_io.atomic import (
     write_npz,
     write_text,
 )
-from loco_io.checks import available_memory_bytes, check_memory, check_output_file
+from loco_io.checks import (
+    available_memory_bytes,
+    check_memory,
+    check_output_file,
+    check_output_folder,
+)
+from loco_io.cli import ArgumentParser
 from loco_io.durations import ACCEPTED_FORMS, UNITS, duration_argument, parse_duration
-from loco_io.errors import DurationError, LocoIOError, OutputPathError, ResourceLimitError
+from loco_io.errors import (
+    DurationError,
+    InputFileError,
+    LocoIOError,
+    OutputPathError,
+    ResourceLimitError,
+)
+from loco_io.files import MAX_INPUT_BYTES, read_text
 
 __all__ = [
     "ACCEPTED_FORMS",
+    "ArgumentParser",
+    "InputFileError",
+    "MAX_INPUT_BYTES",
     "DurationError",
     "FILE_MODE",
     "LocoIOError",
@@ -43,6 +61,7 @@ __all__ = [
     "available_memory_bytes",
     "check_memory",
     "check_output_file",
+    "check_output_folder",
     "clean_stale_temporaries",
     "duration_argument",
     "integer_argument",
@@ -50,6 +69,7 @@ __all__ = [
     "number_argument",
     "open_atomic",
     "parse_duration",
+    "read_text",
     "save_figure",
     "write_bytes",
     "write_json",
