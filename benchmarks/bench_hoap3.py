@@ -14,7 +14,7 @@ Prints ``BENCH <name> <value>`` lines (CPU time: the machine is shared):
   balance allows on two free cores; target >= 1.7); ``..._wall`` the wall-clock ratio against
   the same evaluations run serially in this process (meaningful on a quiet machine only).
   The project's evaluation engine (``cosim.learning.evaluation``) was not on main when this
-  was written: this is a plain ``client.map`` over :func:`cosim.hoap3.evaluate_genome`.
+  was written: this is a plain ``client.map`` over :func:`cosim.studies.hoap3.evaluate_genome`.
 
 Usage: ``python benchmarks/bench_hoap3.py [--quick]`` (quick: 8-step walk, 8 evaluations of
 6 s, ~2-3 min; full: 12 steps, 16 evaluations of 10 s).
@@ -58,7 +58,7 @@ def walk(settings: SimSettings, gait) -> tuple:
 
 def _task(genome, duration):
     t0 = time.process_time()
-    from cosim.hoap3 import evaluate_genome
+    from cosim.studies.hoap3 import evaluate_genome
 
     f = evaluate_genome(np.asarray(genome), duration)
     return f, time.process_time() - t0, os.getpid()
@@ -68,7 +68,7 @@ def eval_speedup(n: int, duration: float) -> tuple[float, float, float]:
     """(CPU-balance speedup, wall speedup, evaluations per wall s on Dask)."""
     from dask.distributed import Client, LocalCluster
 
-    from cosim.hoap3 import fit_reference, walking_controller
+    from cosim.studies.hoap3 import fit_reference, walking_controller
 
     gait = plan_walk(load_humanoid("hoap3"), WalkPlan(n_steps=8))
     base = fit_reference(gait, n_periods=1, n_starts=3).vector
@@ -81,7 +81,7 @@ def eval_speedup(n: int, duration: float) -> tuple[float, float, float]:
     wall_serial = time.perf_counter() - w0
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:  # fmt: skip
-        client.run(lambda: __import__("cosim.hoap3"))  # warm the workers
+        client.run(lambda: __import__("cosim.studies.hoap3"))  # warm the workers
         w0 = time.perf_counter()
         futures = client.map(_task, genomes, [duration] * n, pure=False)
         out = client.gather(futures)

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_csv, save_figure, save_json
 
-from cosim.hoap3 import RAMP_S, fit_reference, run_waveform, waveform_trajectory
+from cosim.studies.hoap3 import RAMP_S, fit_reference, run_waveform, waveform_trajectory
 from multibody import WalkPlan, build_humanoid, load_humanoid, perturbed_runs, plan_walk
 from oscillators.controllers import Features, fit_waveform, walking_joint_names
 
@@ -118,7 +118,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
 
 
 def _layout_names() -> tuple[str, ...]:
-    from cosim.hoap3 import walking_controller
+    from cosim.studies.hoap3 import walking_controller
 
     return walking_controller().layout.names
 

@@ -1,8 +1,8 @@
 """Thesis 4.3 on HOAP-3: evolving the 55-parameter waveform model-free, against the fit.
 
-The GA/ES hybrid of :mod:`cosim.evolution` (thesis 5.3.1) evolves the reduced walking
+The GA/ES hybrid of :mod:`cosim.learning.evolution` (thesis 5.3.1) evolves the reduced walking
 vector (period, 4 right-leg joints x 13, ankle-roll amplitudes) within the gene ranges of
-:func:`cosim.hoap3.gene_space`. Fitness: the horizontal distance from start to end of the
+:func:`cosim.studies.hoap3.gene_space`. Fitness: the horizontal distance from start to end of the
 evaluation after the 4 s crescendo; a fall scores 0; the first generation is seeded only with
 random candidates above the threshold 0 (those that stay up). It is compared with the
 55-parameter fit of the model-based reference walk (example 62): the thesis found the
@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 from _common import cli, save_evolution_history, save_json
 
-from cosim.evolution import EvolutionSettings, evolve
-from cosim.hoap3 import RAMP_S, evaluate_genome, fit_reference, gene_space, run_waveform
+from cosim.learning.evolution import EvolutionSettings, evolve
+from cosim.studies.hoap3 import RAMP_S, evaluate_genome, fit_reference, gene_space, run_waveform
 from multibody import Recording, RenderSettings, WalkPlan, load_humanoid, plan_walk
 
 THESIS_EVOLVED_M_S, THESIS_MODEL_M_S = 0.1, 0.05  # thesis Sec. 4.3
@@ -62,7 +62,7 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     fitted = fit_reference(gait, n_starts=3 if short else 16)
     model_based = run_waveform(fitted.vector, duration)
     # a rendered clip of the best gait
-    from cosim.hoap3 import _sim, waveform_trajectory
+    from cosim.studies.hoap3 import _sim, waveform_trajectory
 
     sim = _sim()
     sim.reset()

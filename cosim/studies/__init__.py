@@ -2,6 +2,9 @@
 
 * :mod:`cosim.studies.paper` -- sparse and delayed communication in a distributed CPG, with
   and without the snake body (paper section 5.1, Figs. 8 and 9).
+* :mod:`cosim.studies.hoap3` -- the thesis's chapter 4 on HOAP-3: the feature waveform
+  fitted to the model-based reference walk, the crescendo start, the evolution's fitness
+  (import it by its module path).
 
 The engine (:mod:`cosim`) never imports this package.
 """

@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from cosim.hoap3 import HOAP3_SIGNS, evaluate_genome, fit_reference, gene_space, run_waveform
+from cosim.studies.hoap3 import (
+    HOAP3_SIGNS,
+    evaluate_genome,
+    fit_reference,
+    gene_space,
+    run_waveform,
+)
 from multibody import WalkPlan, load_humanoid, plan_walk
 from oscillators.controllers import walking_joint_names
 

@@ -226,7 +226,7 @@ def gene_space(features: Features | None = None):
     bounds. 9 of 16 random candidates stayed up for 8 s (``docs/notes/hoap3-model.md``), so
     the seeded first generation is affordable.
     """
-    from cosim.evolution import GeneSpace
+    from cosim.learning.evolution import GeneSpace
 
     walk = walking_controller(features or Features())
     low, high = walk.layout.bounds()
