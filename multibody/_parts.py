@@ -28,9 +28,9 @@ _PART_RANGES = {
 }
 _FRACTIONS = {"servo_side_fraction", "body_fraction"}
 _SERVO_RANGES = {
-    "max_torque": (0.0, True, "N m"),
+    "max_torque": (0.0, False, "N m"),
     "no_load_speed": (0.0, True, "rad/s"),
-    "stiffness": (0.0, True, "N m/rad"),
+    "stiffness": (0.0, False, "N m/rad"),
     "damping": (0.0, False, "N m s/rad"),
     "dead_band": (0.0, False, "rad"),
     "q_min": (None, False, "rad"),
