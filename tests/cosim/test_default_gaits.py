@@ -27,7 +27,7 @@ def test_default_gaits_are_the_gait_files_cpg_tables():
 
 
 def test_robots_without_a_cpg_gait_get_the_travelling_wave():
-    g = default_gait("tripod", 3)
-    assert g.frequency == 0.5 and g.amplitude == (0.5,) * 3
-    assert g.phase == pytest.approx((0.0, 2 * math.pi / 3, 4 * math.pi / 3))
-    assert default_gait("ybot", 3) == g  # a gait of the wrong length is not used
+    g = default_gait("yamor_snake", 5)
+    assert g.frequency == 0.5 and g.amplitude == (0.5,) * 5
+    assert g.phase == pytest.approx(tuple(2 * math.pi * k / 5 for k in range(5)))
+    assert default_gait("ybot", 5) == g  # a gait of the wrong length is not used
