@@ -18,7 +18,7 @@ import shutil
 import subprocess
 import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import casadi as ca
@@ -32,7 +32,9 @@ __all__ = [
     "cache_dir",
     "compile_function",
     "compile_loop",
+    "compile_source",
     "find_compiler",
+    "generated_source",
 ]
 
 _COMPILERS = ("gcc", "cc", "clang")
@@ -133,6 +135,30 @@ def compile_function(f: ca.Function, options: CompileOptions | None = None) -> c
     if compiler is None:
         return f
     return _load(f.name(), _source(f), compiler, options)
+
+
+def generated_source(f: ca.Function) -> str:
+    """The C source :func:`compile_function` builds for ``f`` (CasADi's code generator).
+
+    With :func:`compile_source` it carries a compiled function to another machine: the source
+    travels, the library is rebuilt (or found in that machine's cache) there.
+    """
+    return _source(f)
+
+
+def compile_source(name: str, source: str, options: CompileOptions | None = None) -> ca.Function:
+    """Build (or load from the cache) the library of ``source`` and load function ``name``.
+
+    ``source`` is C from :func:`generated_source` (or :func:`compile_function`'s generator);
+    the cache key is the same as :func:`compile_function`'s, so a library built either way is
+    found by both. Raises :class:`CompilerNotFoundError` without a compiler (no VM fallback:
+    C source cannot run in CasADi's virtual machine).
+    """
+    options = options or CompileOptions()
+    compiler = find_compiler(options.compiler)
+    if compiler is None:
+        _compiler_or_none(replace(options, fallback="error"))
+    return _load(name, source, compiler, options)
 
 
 def compile_loop(

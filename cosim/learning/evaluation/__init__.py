@@ -1,0 +1,72 @@
+"""The evaluation engine: a batch of candidates in, one record per candidate out.
+
+Optimisers (the GA/ES hybrid, the online Powell search, ...) hand batches of
+:class:`Candidate` (a parameter vector with its identity in the run) to an engine:
+:class:`SerialEngine` (this process), :class:`ProcessEngine` (local processes) or
+:class:`DaskEngine` (a Dask ``LocalCluster`` or a running scheduler). Every evaluation becomes
+an :class:`EvaluationRecord` (fitness, metrics, failure reason, wall time, seed): failures
+(a fall, a divergence, NaN, a timeout, an exception) are records with fitness 0, never a crash
+of the run; results do not depend on the engine or the number of workers. See
+``docs/evaluation.md``.
+
+Tasks: :class:`GaitTask` (a compiled controller on an Exudyn robot, fitness = distance;
+carries the controller's C source to remote workers) and :class:`ToyTask` (a cheap stand-in).
+"""
+
+from .cli import add_engine_arguments, engine_from_args
+from .engines import (
+    ENGINES,
+    DaskEngine,
+    Engine,
+    Evaluator,
+    ProcessEngine,
+    SerialEngine,
+    TaskEvaluator,
+    check_scheduler_address,
+    evaluate_batch,
+    make_engine,
+)
+from .gait import CompiledSource, GaitSpec, GaitTask, controller_kinds
+from .records import (
+    FAILURE_KINDS,
+    Candidate,
+    EngineError,
+    EvaluationError,
+    EvaluationFailed,
+    EvaluationRecord,
+    TaskResult,
+    candidates_of,
+)
+from .toy import ToyTask
+from .worker import Sandbox, evaluate_inline, run_candidate
+
+__all__ = [
+    "ENGINES",
+    "FAILURE_KINDS",
+    "Candidate",
+    "CompiledSource",
+    "DaskEngine",
+    "Engine",
+    "EngineError",
+    "EvaluationError",
+    "EvaluationFailed",
+    "EvaluationRecord",
+    "Evaluator",
+    "GaitSpec",
+    "GaitTask",
+    "ProcessEngine",
+    "Sandbox",
+    "SerialEngine",
+    "TaskEvaluator",
+    "TaskResult",
+    "ToyTask",
+    "add_engine_arguments",
+    "candidates_of",
+    "check_scheduler_address",
+    "controller_kinds",
+    "engine_from_args",
+    "evaluate_batch",
+    "evaluate_inline",
+    "make_engine",
+    "run_candidate",
+]

@@ -1,0 +1,302 @@
+"""The robot evaluation task: a compiled controller drives an Exudyn robot; fitness = distance.
+
+:class:`GaitSpec` says what to evaluate (morphology, controller family, duration, friction,
+contact and divergence settings); :meth:`GaitTask.build` turns it, in the calling process,
+into a picklable :class:`GaitTask` that carries the controller's generated C source and its
+SHA-256. On a worker the task checks the hash, builds the shared library from that source (or
+finds it in the worker's cache, ``$LOCO_COSIM_CACHE``), builds the robot once per process and
+then evaluates candidates: reset the robot, run the compiled controller's servo-safe step
+every ``control_step`` and hand its set-points to the robot for ``duration`` seconds.
+
+Fitness (thesis 5.3.1): the horizontal distance from the marker's start to its end position
+(m). A robot that ends flipped (the marker part upside down) fell: a ``"fell"`` failure with
+fitness 0, as the thesis scores falls; a simulation that diverges (NaN, bodies too fast,
+falling through the ground) is a ``"diverged"`` failure with fitness 0.
+
+The candidate's parameter vector is the controller's flat vector (its
+:class:`~oscillators.controllers.ParameterLayout` order; for the sinusoidal controller
+``f`` then ``A, O, phi`` per module); :attr:`GaitTask.names` and :meth:`GaitTask.bounds`
+give the names and bounds an optimiser needs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .records import Candidate, EvaluationError, EvaluationFailed, TaskResult
+
+__all__ = ["CompiledSource", "GaitSpec", "GaitTask", "controller_kinds"]
+
+
+def _controller_classes() -> dict[str, type]:
+    # The seam to the controller registry: a kind name -> a Controller class built from the
+    # morphology's module names (plus GaitSpec.controller_options).
+    from oscillators import controllers as oc
+
+    return {
+        "sinusoidal": oc.SinusoidalController,
+        "fourier": oc.FourierController,
+        "inverse": oc.InverseSinusoidalController,
+        "neural": oc.NeuralOscillatorController,
+    }
+
+
+def controller_kinds() -> tuple[str, ...]:
+    """Controller kinds a :class:`GaitSpec` accepts."""
+    return tuple(_controller_classes())
+
+
+@dataclass(frozen=True)
+class GaitSpec:
+    """What one robot evaluation is.
+
+    Parameters
+    ----------
+    morphology : str
+        Built-in morphology name (``"ybot"``, ``"tripod"``, ...) or a morphology file.
+    controller : str
+        Controller kind (:func:`controller_kinds`); ``"sinusoidal"`` is thesis eq. 3.1.
+    duration : float
+        Simulated time of one evaluation, s (thesis: 10 s).
+    cof : float
+        Coefficient of friction with the ground.
+    control_step : float
+        Controller step and set-point interval, s (10 ms as the paper's controllers).
+    contact_corners : str
+        Contact spheres of :class:`multibody.ContactSettings` (``"all"``: evolved gaits tip
+        modules onto their sides).
+    max_speed, max_angular_speed : float
+        Divergence limits of :class:`multibody.SimSettings`, m/s and rad/s (a crawling
+        module stays below 1 m/s).
+    max_rate : float
+        Rate limit of the controller's servo-safe output, rad/s (``inf``: none; the robot's
+        servo model limits the speed anyway).
+    homogeneous : bool
+        One module parameter set cloned into every module.
+    controller_options : tuple of (str, value)
+        More keyword arguments of the controller class (e.g. ``(("harmonics", 2),)``).
+    """
+
+    morphology: str = "ybot"
+    controller: str = "sinusoidal"
+    duration: float = 10.0
+    cof: float = 0.8
+    control_step: float = 0.01
+    contact_corners: str = "all"
+    max_speed: float = 2.0
+    max_angular_speed: float = 60.0
+    max_rate: float = math.inf
+    homogeneous: bool = False
+    controller_options: tuple[tuple[str, Any], ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        kinds = controller_kinds()
+        if self.controller not in kinds:
+            raise EvaluationError(
+                f"GaitSpec.controller must be one of {kinds}, got {self.controller!r}"
+            )
+        for name in ("duration", "control_step", "cof", "max_speed", "max_angular_speed"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise EvaluationError(f"GaitSpec.{name} must be a finite number > 0, got {v!r}")
+        if not self.max_rate > 0:
+            raise EvaluationError(f"GaitSpec.max_rate must be > 0 rad/s, got {self.max_rate!r}")
+        n = self.duration / self.control_step
+        if abs(n - round(n)) > 1e-9 * max(1.0, n):
+            raise EvaluationError(
+                f"GaitSpec.duration ({self.duration} s) must be a whole number of control "
+                f"steps ({self.control_step} s)"
+            )
+
+    @property
+    def steps(self) -> int:
+        """Control steps per evaluation."""
+        return int(round(self.duration / self.control_step))
+
+    def sim_settings(self):
+        """The :class:`multibody.SimSettings` of the robot."""
+        from multibody import ContactSettings, SimSettings
+
+        return SimSettings(
+            cof=self.cof,
+            contact=ContactSettings(corners=self.contact_corners),
+            max_speed=self.max_speed,
+            max_angular_speed=self.max_angular_speed,
+        )
+
+    def make_controller(self, modules: tuple[str, ...]):
+        """The controller object for ``modules`` (uncompiled)."""
+        cls = _controller_classes()[self.controller]
+        return cls(modules, homogeneous=self.homogeneous, **dict(self.controller_options))
+
+
+@dataclass(frozen=True)
+class CompiledSource:
+    """Generated C of one CasADi function, with the SHA-256 of the text.
+
+    Parameters
+    ----------
+    name : str
+        Exported function name.
+    source : str
+        C source (:func:`oscillators.compile.generated_source`).
+    sha256 : str
+        Hex digest of ``source`` (UTF-8).
+    """
+
+    name: str
+    source: str
+    sha256: str
+
+    @classmethod
+    def of(cls, function) -> CompiledSource:
+        """Source and hash of a CasADi function."""
+        from oscillators.compile import generated_source
+
+        src = generated_source(function)
+        return cls(function.name(), src, hashlib.sha256(src.encode()).hexdigest())
+
+    def load(self, options=None):
+        """Check the hash, then build (or load from the cache) and load the library."""
+        from oscillators.compile import compile_source
+
+        digest = hashlib.sha256(self.source.encode()).hexdigest()
+        if digest != self.sha256:
+            raise EvaluationError(
+                f"the C source of {self.name!r} does not match its hash (got {digest[:12]}, "
+                f"expected {self.sha256[:12]}): the task was altered on the way"
+            )
+        return compile_source(self.name, self.source, options)
+
+
+@dataclass(frozen=True)
+class GaitTask:
+    """Picklable evaluation of a controller on a robot (build it with :meth:`build`).
+
+    Attributes
+    ----------
+    spec : GaitSpec
+        The evaluation.
+    modules : tuple of str
+        Controlled modules (the morphology's modules, in joint order).
+    names : tuple of str
+        Parameter names in vector order.
+    lower, upper : tuple of float
+        Parameter bounds.
+    step, prepare : CompiledSource
+        The controller's compiled servo-safe step and parameter preparation, as C source.
+    """
+
+    spec: GaitSpec
+    modules: tuple[str, ...]
+    names: tuple[str, ...]
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    step: CompiledSource
+    prepare: CompiledSource
+
+    @classmethod
+    def build(cls, spec: GaitSpec | None = None) -> GaitTask:
+        """Generate the controller's C for ``spec`` here (no compiler needed on this side)."""
+        from multibody import load_morphology
+
+        spec = spec or GaitSpec()
+        morph = load_morphology(spec.morphology)
+        modules = tuple(morph.module_names)
+        if len(modules) != len(morph.joint_names):
+            raise EvaluationError(
+                f"GaitSpec.morphology {spec.morphology!r}: {len(modules)} modules but "
+                f"{len(morph.joint_names)} joints; the gait task drives one hinge per module"
+            )
+        c = spec.make_controller(modules)
+        lo, hi = c.layout.bounds()
+        return cls(
+            spec,
+            modules,
+            tuple(c.layout.names),
+            tuple(lo.tolist()),
+            tuple(hi.tolist()),
+            CompiledSource.of(c.step_function),
+            CompiledSource.of(c.prepare_function),
+        )
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lower, upper)`` of the parameter vector."""
+        return np.array(self.lower), np.array(self.upper)
+
+    @property
+    def size(self) -> int:
+        """Length of the parameter vector."""
+        return len(self.names)
+
+    def __call__(self, candidate: Candidate) -> TaskResult:
+        """Evaluate one candidate (on a worker): fitness = distance start -> end, m."""
+        from multibody import SimulationDiverged
+        from oscillators.controllers import ServoLimits
+
+        sim, controller = _runtime(self)
+        spec = self.spec
+        params = candidate.vector
+        if params.shape != (self.size,):
+            raise EvaluationError(
+                f"candidate {candidate.key} has {params.size} parameters, the {spec.controller} "
+                f"controller on {spec.morphology!r} takes {self.size} ({', '.join(self.names)})"
+            )
+        if not np.all(np.isfinite(params)):
+            raise EvaluationFailed("nan", f"non-finite parameters {params.tolist()}")
+        sim.reset()
+        p0 = sim.marker_pose()[1]
+        inst = controller.make_instance(params, ServoLimits(max_rate=spec.max_rate))
+        dt, closed = spec.control_step, controller.closed_loop
+        t = 0.0
+        try:
+            for k in range(spec.steps):
+                t = k * dt
+                u = inst.step(dt, sim.joint_positions() if closed else None)
+                if not math.isfinite(float(u.sum())):
+                    raise EvaluationFailed("nan", f"controller output {u.tolist()} at t = {t} s")
+                sim.set_targets(u)
+                sim.advance(dt)
+        except SimulationDiverged as exc:
+            raise EvaluationFailed("diverged", str(exc), {"time_s": exc.time}) from None
+        s = sim.read_sensors()
+        d = s.marker_position - p0
+        dist = float(math.hypot(d[0], d[1]))
+        metrics = {
+            "distance_m": dist,
+            "speed_cm_s": 100.0 * dist / spec.duration,
+            "displacement_m": d.tolist(),
+            "heading_rad": float(s.heading),
+            "upright": bool(s.upright),
+            "solver_steps": int(sim.solver_steps),
+        }
+        if not s.upright:
+            raise EvaluationFailed(
+                "fell", "the robot ended flipped (marker part upside down)", metrics
+            )
+        return TaskResult(dist, metrics)
+
+
+# per worker process: built robots and loaded controllers, keyed by what defines them
+_RUNTIMES: dict[tuple, tuple] = {}
+
+
+def _runtime(task: GaitTask):
+    key = (task.spec, task.step.sha256, task.prepare.sha256)
+    hit = _RUNTIMES.get(key)
+    if hit is None:
+        from multibody import build_robot, load_morphology
+
+        sim = build_robot(load_morphology(task.spec.morphology), task.spec.sim_settings())
+        controller = task.spec.make_controller(task.modules)
+        # the libraries come from the task's source (rebuilt here when this machine's cache
+        # lacks them), not from this machine's CasADi: every worker runs the same C
+        controller.__dict__["compiled_step"] = task.step.load(controller.options)
+        controller.__dict__["compiled_prepare"] = task.prepare.load(controller.options)
+        hit = _RUNTIMES[key] = (sim, controller)
+    return hit
