@@ -191,13 +191,34 @@ class GeneticEvolution:
         i = next(k for k, f in enumerate(self.fitness) if f is None)
         return self.generation, i, self.population[i].copy()
 
-    def tell(self, fitness: float) -> None:
-        """Record the fitness of the candidate :meth:`candidate` returned."""
+    def pending(self) -> list[tuple[int, int, np.ndarray]]:
+        """Every candidate of this generation still to rate, as (generation, index, genome).
+
+        The batch of an evaluation engine (see :func:`evolve` with ``engine``).
+        """
+        if self.finished:
+            return []
+        g = self.generation
+        return [(g, i, self.population[i].copy()) for i, f in enumerate(self.fitness) if f is None]
+
+    def tell(self, fitness: float, index: int | None = None) -> None:
+        """Record the fitness of the candidate :meth:`candidate` returned (or of ``index``).
+
+        ``index`` rates a given pending slot of the generation (batch evaluation); slots may be
+        told in any order, a run tells them in index order to stay reproducible.
+        """
         if self.finished:
             raise EvolutionError("the evolution is finished; there is no candidate to rate")
         if not (math.isfinite(fitness) and fitness >= 0):
             raise EvolutionError(f"fitness must be finite and >= 0 (a fall is 0), got {fitness}")
-        _, i, _ = self.candidate()
+        if index is None:
+            _, i, _ = self.candidate()
+        elif 0 <= index < len(self.fitness) and self.fitness[index] is None:
+            i = int(index)
+        else:
+            raise EvolutionError(
+                f"tell(index={index!r}): not a pending slot of generation {self.generation}"
+            )
         self.evaluations += 1
         threshold = self.settings.seed_threshold
         if self.generation == 0 and threshold is not None and fitness <= threshold:
@@ -346,13 +367,16 @@ def evolve(
     before: Before | None = None,
     after: After | None = None,
     progress: bool = False,
+    engine=None,
 ) -> EvolutionResult:
     """Run (or resume) the evolution, checkpointing after every evaluation.
 
     Parameters
     ----------
     evaluate : callable
-        ``evaluate(genome) -> fitness`` (>= 0), e.g. a crawl distance in m.
+        ``evaluate(genome) -> fitness`` (>= 0), e.g. a crawl distance in m. With ``engine``:
+        a task of :mod:`cosim.learning.evaluation`, ``evaluate(candidate)`` (picklable for
+        process and Dask engines), e.g. a :class:`~cosim.learning.evaluation.GaitTask`.
     space, settings
         Genes and settings; with an existing ``checkpoint`` they must equal the stored ones.
     checkpoint : path, optional
@@ -361,6 +385,13 @@ def evolve(
         Operator hooks (skip a candidate, evaluate it again); see :data:`Before`, :data:`After`.
     progress : bool
         Show a tqdm bar over the evaluations.
+    engine : cosim.learning.evaluation.Engine, optional
+        Evaluate each generation's pending candidates as one batch on this engine (serial,
+        local processes, Dask); a failure record counts as fitness 0. The checkpoint is
+        written after every finished record (with the records of the unfinished batch) and
+        after every batch; the run is the same on any engine and number of workers, and a
+        resumed run (on any engine) ends as the uninterrupted one. See
+        :func:`cosim.learning.evaluation.evolve_batches`.
 
     Raises
     ------
@@ -369,8 +400,10 @@ def evolve(
     """
     settings = settings or EvolutionSettings()
     path = None if checkpoint is None else Path(checkpoint)
+    saved: dict = {}
     if path is not None and path.exists():
-        evo = GeneticEvolution.from_dict(json.loads(path.read_text()), where=str(path))
+        saved = json.loads(path.read_text())
+        evo = GeneticEvolution.from_dict(saved, where=str(path))
         for what, mine, theirs in (
             ("space", space, evo.space),
             ("settings", settings, evo.settings),
@@ -390,6 +423,10 @@ def evolve(
         bar = tqdm(total=settings.population * settings.generations, desc="evolution")
         bar.update(min(bar.total, evo.evaluations))
     try:
+        if engine is not None:  # seam to the evaluation engine: every generation as a batch
+            from cosim.learning.evaluation.batch import evolve_batches
+
+            evolve_batches(evo, evaluate, engine, path, before, after, bar, log, saved)
         while (cand := evo.candidate()) is not None:
             gen, i, genome = cand
             action = "run" if before is None else before(gen, i, genome)

@@ -13,6 +13,7 @@ Tasks: :class:`GaitTask` (a compiled controller on an Exudyn robot, fitness = di
 carries the controller's C source to remote workers) and :class:`ToyTask` (a cheap stand-in).
 """
 
+from .batch import evolve_batches
 from .cli import add_engine_arguments, engine_from_args
 from .engines import (
     ENGINES,
@@ -67,6 +68,7 @@ __all__ = [
     "engine_from_args",
     "evaluate_batch",
     "evaluate_inline",
+    "evolve_batches",
     "make_engine",
     "run_candidate",
 ]
