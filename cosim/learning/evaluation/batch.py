@@ -67,7 +67,8 @@ def evolve_batches(
     bar : tqdm, optional
         Bar over all evaluations (updated per told candidate).
     log : list, optional
-        Appended with one dict per told (or repeated) evaluation.
+        Appended with one dict per told (or repeated) evaluation: generation, index,
+        fitness, action, trial, failure, from_checkpoint (a record of the interrupted batch).
     saved : dict, optional
         The checkpoint the state was restored from (its ``"batch"`` section is resumed).
     """
@@ -114,6 +115,7 @@ def evolve_batches(
         done.clear()
         done.update(keep)
         todo = [c for c in cands if c.key not in done]
+        resumed = set(done)
         by_key = {c.key: c for c in cands}
 
         def on_record(rec: EvaluationRecord, by_key=by_key) -> None:
@@ -135,6 +137,7 @@ def evolve_batches(
                     "action": actions[i],
                     "trial": trials.get(i, 0),
                     "failure": None if rec is None else rec.failure,
+                    "from_checkpoint": rec is not None and rec.key in resumed,
                 }
             )
             if verdict == "repeat":
