@@ -161,16 +161,20 @@ class CompiledSource:
         src = generated_source(function)
         return cls(function.name(), src, hashlib.sha256(src.encode()).hexdigest())
 
-    def load(self, options=None):
-        """Check the hash, then build (or load from the cache) and load the library."""
-        from oscillators.compile import compile_source
-
+    def verify(self) -> None:
+        """Raise :class:`EvaluationError` unless ``source`` has the hash ``sha256``."""
         digest = hashlib.sha256(self.source.encode()).hexdigest()
         if digest != self.sha256:
             raise EvaluationError(
                 f"the C source of {self.name!r} does not match its hash (got {digest[:12]}, "
                 f"expected {self.sha256[:12]}): the task was altered on the way"
             )
+
+    def load(self, options=None):
+        """Check the hash, then build (or load from the cache) and load the library."""
+        from oscillators.compile import compile_source
+
+        self.verify()
         return compile_source(self.name, self.source, options)
 
 
@@ -287,6 +291,8 @@ _RUNTIMES: dict[tuple, tuple] = {}
 
 
 def _runtime(task: GaitTask):
+    task.step.verify()  # ~20 us: a task altered on the way never reaches a cached library
+    task.prepare.verify()
     key = (task.spec, task.step.sha256, task.prepare.sha256)
     hit = _RUNTIMES.get(key)
     if hit is None:

@@ -10,7 +10,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from cosim.evolution import EvolutionSettings, GeneSpace, evolve
 from cosim.learning.evaluation import ProcessEngine, SerialEngine, ToyTask
