@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 from .records import Candidate, EngineError, EvaluationError, EvaluationRecord
-from .worker import run_candidate, worker_pid
+from .worker import close_sandbox, run_candidate, worker_pid
 
 __all__ = [
     "ENGINES",
@@ -222,6 +222,10 @@ class SerialEngine(Engine):
     def _run(self, task, cands, deliver) -> None:
         for c in cands:
             deliver(run_candidate(task, c, self.timeout))
+
+    def close(self) -> None:
+        """Stop the sandbox process of timed evaluations (this thread's)."""
+        close_sandbox()
 
 
 def _init_worker(env: Mapping[str, str]) -> None:

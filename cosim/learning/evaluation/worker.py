@@ -207,6 +207,13 @@ def _sandbox() -> Sandbox:
     return box
 
 
+def close_sandbox() -> None:
+    """Stop this thread's sandbox process, if any (started again when needed)."""
+    box = getattr(_local, "sandbox", None)
+    if box is not None:
+        box.close()
+
+
 @atexit.register
 def _close_sandboxes() -> None:
     with _lock:
