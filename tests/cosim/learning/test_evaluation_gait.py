@@ -1,6 +1,7 @@
 """The Y-bot evaluation task: the compiled sinusoidal controller on the Exudyn robot."""
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -100,3 +101,25 @@ def test_spec_checks():
         GaitSpec(duration=-1.0)
     with pytest.raises(EvaluationError, match="whole number of control"):
         GaitSpec(duration=0.555)
+
+
+def test_evolve_cli_runs_resumes_and_rejects_bad_input(tmp_path, capsys):
+    from cosim.learning.evaluation.__main__ import main
+
+    args = ["evolve", "--population", "4", "--elites", "1", "--generations", "1"]
+    args += ["--duration", "0.3", "--checkpoint", str(tmp_path / "ck.json")]
+    assert main([*args, "--out", str(tmp_path / "s.json")]) == 0
+    summary = json.loads((tmp_path / "s.json").read_text())
+    assert summary["evaluations"] == 4 and len(summary["best_params"]) == 13
+    assert summary["best_distance_m"] == max(h["best_fitness"] for h in summary["history"])
+    capsys.readouterr()
+    assert main(args) == 0  # resumed from the finished checkpoint: nothing evaluated again
+    assert "4 evaluations" in capsys.readouterr().out
+    for bad, msg in (
+        (["--duration", "-1"], "GaitSpec.duration"),
+        (["--morphology", "nosuch"], "unknown morphology"),
+        (["--engine", "dask", "--workers", "0"], "--workers must be >= 1"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(["evolve", *bad])
+        assert exc.value.code == 2 and msg in capsys.readouterr().err
