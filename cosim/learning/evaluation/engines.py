@@ -72,7 +72,7 @@ class _Progress:
         if enabled:
             from tqdm import tqdm
 
-            self.bar = tqdm(total=total, desc=desc, leave=False)
+            self.bar = tqdm(total=total, desc=desc, leave=False, mininterval=0)
         self.best: EvaluationRecord | None = None
         self.failed = 0
 
@@ -398,6 +398,7 @@ class DaskEngine(Engine):
         self.resubmits = int(resubmits)
         self.env = dict(env or {})
         self.cluster_options = dict(cluster_options or {})
+        self.connect_timeout = "30s"
         self._client = None
         self._cluster = None
 
@@ -407,10 +408,21 @@ class DaskEngine(Engine):
         if self._client is None:
             from distributed import Client, LocalCluster
 
-            if self.scheduler is not None:
-                self._client = Client(self.scheduler, timeout="30s")
-            elif self.scheduler_file is not None:
-                self._client = Client(scheduler_file=self.scheduler_file, timeout="30s")
+            if self.scheduler is not None or self.scheduler_file is not None:
+                where = self.scheduler or f"the scheduler file {self.scheduler_file}"
+                try:
+                    if self.scheduler is not None:
+                        self._client = Client(self.scheduler, timeout=self.connect_timeout)
+                    else:
+                        self._client = Client(
+                            scheduler_file=self.scheduler_file, timeout=self.connect_timeout
+                        )
+                except (OSError, TimeoutError, ValueError) as exc:
+                    raise EngineError(
+                        f"dask engine: cannot reach the scheduler at {where} within "
+                        f"{self.connect_timeout} ({exc}); start it with 'dask scheduler' "
+                        "(see docs/evaluation.md)"
+                    ) from None
             else:
                 opts = {
                     "n_workers": self._workers,
@@ -455,7 +467,17 @@ class DaskEngine(Engine):
                 retries=self.retries,
             )
 
-        futures = {submit(c): k for k, c in todo.items()}
+        first = list(todo.values())  # one map call: cheaper than a submit per candidate
+        futs = client.map(
+            run_candidate,
+            [task] * len(first),
+            first,
+            [self.timeout] * len(first),
+            key=[f"cosim-eval-{token}-{c.generation}-{c.index}-{c.trial}-0" for c in first],
+            pure=False,
+            retries=self.retries,
+        )
+        futures = {f: c.key for f, c in zip(futs, first, strict=True)}
         pending = dask_completed(list(futures), with_results=False)
         for fut in pending:
             k = futures.pop(fut)

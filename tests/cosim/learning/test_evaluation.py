@@ -94,6 +94,17 @@ def test_failing_nan_hung_and_crashing_candidates_become_records(which, request)
     assert recs[1].metrics == {"lead": 2.5}
 
 
+def test_progress_bar_and_live_best_log(caplog, capsys):
+    cands = candidates_of([[0.0], [0.3], [0.1], [0.5], [9.0]])
+    with caplog.at_level("INFO", logger="cosim.learning.evaluation"):
+        SerialEngine(progress=True).evaluate(ToyTask(fall_above=5.0), cands, desc="gen 0")
+    best = [r.getMessage() for r in caplog.records if r.getMessage().startswith("best")]
+    assert len(best) == 3 and "index 3" in best[-1]  # 0.0 -> 0.3 -> 0.5 improve the best
+    assert any("failed: fell" in r.getMessage() for r in caplog.records)
+    err = capsys.readouterr().err
+    assert "gen 0" in err and "5/5" in err and "best=1, failed=1" in err
+
+
 def test_without_timeout_failures_are_records_inline():
     task = ToyTask(fall_above=2.0, raise_above=3.0)
     recs = SerialEngine().evaluate(task, candidates_of([[0.5], [2.5], [3.5], [math.nan]]))
@@ -161,6 +172,10 @@ def test_bad_input_is_named():
     with pytest.raises(EvaluationError, match="does not exist"):
         DaskEngine(scheduler_file="/nonexistent/scheduler.json")
     assert SerialEngine().evaluate(NOISY, []) == []
+    nobody = DaskEngine(scheduler="tcp://127.0.0.1:9")  # nothing listens on the discard port
+    nobody.connect_timeout = "1s"
+    with pytest.raises(EngineError, match="cannot reach the scheduler at tcp://127.0.0.1:9"):
+        nobody.evaluate(NOISY, c)
     assert issubclass(EngineError, RuntimeError)
 
 
