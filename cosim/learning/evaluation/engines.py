@@ -298,18 +298,25 @@ class ProcessEngine(Engine):
         restarts = 0
         while todo:
             pool = self._executor()
-            futures = {
-                pool.submit(run_candidate, task, c, self.timeout): k for k, c in todo.items()
-            }
             broken = False
-            for fut in as_completed(futures):
-                try:
-                    rec = fut.result()
-                except BrokenProcessPool:
-                    broken = True
-                    continue
-                todo.pop(futures[fut], None)
-                deliver(rec)
+            futures = {}
+            try:
+                for k, c in todo.items():
+                    futures[pool.submit(run_candidate, task, c, self.timeout)] = k
+                for fut in as_completed(futures):
+                    try:
+                        rec = fut.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        continue
+                    todo.pop(futures[fut], None)
+                    deliver(rec)
+            except BrokenProcessPool:  # broken before or while submitting
+                broken = True
+            except BaseException:  # the caller's callback failed, or an interrupt
+                for fut in futures:
+                    fut.cancel()
+                raise
             if broken:
                 restarts += 1
                 self.restarts += 1
@@ -478,30 +485,34 @@ class DaskEngine(Engine):
             retries=self.retries,
         )
         futures = {f: c.key for f, c in zip(futs, first, strict=True)}
-        pending = dask_completed(list(futures), with_results=False)
-        for fut in pending:
-            k = futures.pop(fut)
-            if fut.status == "finished":
-                deliver(fut.result())
-                continue
-            exc = fut.exception()
-            if isinstance(exc, KilledWorker):
-                deliver(
-                    EvaluationRecord.failed(
-                        todo[k], f"crashed: the evaluation killed its Dask workers ({exc})"
+        try:
+            pending = dask_completed(list(futures), with_results=False)
+            for fut in pending:
+                k = futures.pop(fut)
+                if fut.status == "finished":
+                    deliver(fut.result())
+                    continue
+                exc = fut.exception()
+                if isinstance(exc, KilledWorker):
+                    deliver(
+                        EvaluationRecord.failed(
+                            todo[k], f"crashed: the evaluation killed its Dask workers ({exc})"
+                        )
                     )
-                )
-                continue
-            attempts[k] += 1
-            if attempts[k] > self.resubmits:
-                raise EngineError(
-                    f"dask engine: candidate {k} failed {attempts[k]} times on the way to "
-                    f"its record: {exc!r}"
-                )
-            log.warning("dask engine: resubmitting candidate %s after %r", k, exc)
-            new = submit(todo[k])
-            futures[new] = k
-            pending.add(new)
+                    continue
+                attempts[k] += 1
+                if attempts[k] > self.resubmits:
+                    raise EngineError(
+                        f"dask engine: candidate {k} failed {attempts[k]} times on the way to "
+                        f"its record: {exc!r}"
+                    )
+                log.warning("dask engine: resubmitting candidate %s after %r", k, exc)
+                new = submit(todo[k])
+                futures[new] = k
+                pending.add(new)
+        except BaseException:  # the caller's callback failed, an interrupt, EngineError
+            client.cancel(list(futures))
+            raise
 
     def worker_pids(self) -> list[int]:
         """Process ids of the workers (as each reports its own)."""

@@ -209,3 +209,19 @@ def test_cli_flags(capsys, tmp_path):
             engine_from_args(p, a)
         assert exc.value.code == 2
         assert msg in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("which", ["process", "dask"])
+def test_failing_callback_stops_the_batch_and_leaves_the_engine_usable(which, request):
+    engine = request.getfixturevalue(f"{which}_engine")
+    task = ToyTask(noise=0.1, sleep=0.1)
+    cands = _cands(6, seed=21)
+
+    def stop(rec):
+        raise KeyError("checkpoint disk full")
+
+    with pytest.raises(KeyError, match="disk full"):
+        engine.evaluate(task, cands, on_record=stop)
+    assert _outcomes(engine.evaluate(task, cands)) == _outcomes(
+        SerialEngine().evaluate(task, cands)
+    )
