@@ -15,6 +15,7 @@ from cosim.learning.evaluation import (
     ProcessEngine,
     SerialEngine,
     candidates_of,
+    controller_kinds,
 )
 from multibody import SineGait, build_robot, load_morphology, run_gait
 
@@ -123,3 +124,13 @@ def test_evolve_cli_runs_resumes_and_rejects_bad_input(tmp_path, capsys):
         with pytest.raises(SystemExit) as exc:
             main(["evolve", *bad])
         assert exc.value.code == 2 and msg in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("kind", controller_kinds())
+def test_every_controller_kind_plugs_in(kind):
+    task = GaitTask.build(GaitSpec(controller=kind, duration=0.2))
+    assert task.size == {"sinusoidal": 13, "fourier": 17, "inverse": 16, "neural": 20}[kind]
+    lo, hi = task.bounds()
+    rec = SerialEngine().evaluate(task, candidates_of([(lo + hi) / 2]))[0]
+    assert rec.ok, rec.failure
+    assert rec.fitness == rec.metrics["distance_m"] >= 0.0
