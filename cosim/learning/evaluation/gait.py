@@ -33,16 +33,18 @@ from .records import Candidate, EvaluationError, EvaluationFailed, TaskResult
 __all__ = ["CompiledSource", "GaitSpec", "GaitTask", "controller_kinds"]
 
 
-def _controller_classes() -> dict[str, type]:
-    # The seam to the controller registry: a kind name -> a Controller class built from the
-    # morphology's module names (plus GaitSpec.controller_options).
+def _controller_classes() -> dict[str, tuple[type, dict]]:
+    # The seam to the controller registry: a kind (the names of cosim's controller registry,
+    # the ``kind`` of the oscillators class) -> the Controller class and its fixed options;
+    # built from the morphology's module names (plus GaitSpec.controller_options).
     from oscillators import controllers as oc
 
     return {
-        "sinusoidal": oc.SinusoidalController,
-        "fourier": oc.FourierController,
-        "inverse": oc.InverseSinusoidalController,
-        "neural": oc.NeuralOscillatorController,
+        "sinusoidal": (oc.SinusoidalController, {}),
+        "ffc": (oc.FourierController, {"harmonics": 1}),
+        "tfc": (oc.FourierController, {"harmonics": 2}),
+        "invsin": (oc.InverseSinusoidalController, {}),
+        "neural": (oc.NeuralOscillatorController, {}),
     }
 
 
@@ -60,7 +62,9 @@ class GaitSpec:
     morphology : str
         Built-in morphology name (``"ybot"``, ``"tripod"``, ...) or a morphology file.
     controller : str
-        Controller kind (:func:`controller_kinds`); ``"sinusoidal"`` is thesis eq. 3.1.
+        Controller kind (:func:`controller_kinds`: ``"sinusoidal"`` (thesis eq. 3.1),
+        ``"ffc"``, ``"tfc"`` (Fourier, 1 and 2 harmonics), ``"invsin"``, ``"neural"``), the
+        names of :mod:`cosim`'s controller registry.
     duration : float
         Simulated time of one evaluation, s (thesis: 10 s).
     cof : float
@@ -76,10 +80,11 @@ class GaitSpec:
     max_rate : float
         Rate limit of the controller's servo-safe output, rad/s (``inf``: none; the robot's
         servo model limits the speed anyway).
-    homogeneous : bool
-        One module parameter set cloned into every module.
+    homogeneous : bool, optional
+        One module parameter set cloned into every module; ``None``: the class's default
+        (heterogeneous sinusoidal and Fourier, homogeneous inverse-sinusoid and neural).
     controller_options : tuple of (str, value)
-        More keyword arguments of the controller class (e.g. ``(("harmonics", 2),)``).
+        More keyword arguments of the controller class (e.g. ``(("harmonics", 3),)``).
     """
 
     morphology: str = "ybot"
@@ -91,7 +96,7 @@ class GaitSpec:
     max_speed: float = 2.0
     max_angular_speed: float = 60.0
     max_rate: float = math.inf
-    homogeneous: bool = False
+    homogeneous: bool | None = None
     controller_options: tuple[tuple[str, Any], ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:
@@ -131,8 +136,11 @@ class GaitSpec:
 
     def make_controller(self, modules: tuple[str, ...]):
         """The controller object for ``modules`` (uncompiled)."""
-        cls = _controller_classes()[self.controller]
-        return cls(modules, homogeneous=self.homogeneous, **dict(self.controller_options))
+        cls, fixed = _controller_classes()[self.controller]
+        kw = {**fixed, **dict(self.controller_options)}
+        if self.homogeneous is not None:
+            kw["homogeneous"] = self.homogeneous
+        return cls(modules, **kw)
 
 
 @dataclass(frozen=True)
