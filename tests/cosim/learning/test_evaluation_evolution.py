@@ -11,7 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim.evolution import EvolutionSettings, GeneSpace, evolve
+try:  # the drivers' home after the restructuring
+    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
+except ImportError:
+    from cosim.evolution import EvolutionSettings, GeneSpace, evolve
 from cosim.learning.evaluation import ProcessEngine, SerialEngine, ToyTask
 
 SPACE = GeneSpace(("a", "b", "c"), (0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
@@ -71,6 +74,9 @@ def test_hooks_and_seed_threshold_in_batches(process_engine):
 KILLED_RUN = textwrap.dedent(
     """
     import sys
+    try:  # the drivers' home after the restructuring
+    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
+except ImportError:
     from cosim.evolution import EvolutionSettings, GeneSpace, evolve
     from cosim.learning.evaluation import DaskEngine, ToyTask
 
