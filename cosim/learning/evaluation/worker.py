@@ -28,7 +28,7 @@ import threading
 import time
 from typing import Any
 
-from .records import Candidate, EvaluationFailed, EvaluationRecord, TaskResult
+from .records import Candidate, EngineError, EvaluationFailed, EvaluationRecord, TaskResult
 
 __all__ = ["Sandbox", "evaluate_inline", "run_candidate"]
 
@@ -140,10 +140,21 @@ class Sandbox:
             env={**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)},
         )
         self.starts += 1
-        self._send(pickle.dumps(("init",)))
-        reply = self._receive(time.perf_counter() + _START_TIMEOUT_S)
+        try:
+            self._send(pickle.dumps(("init",)))
+            reply = self._receive(time.perf_counter() + _START_TIMEOUT_S)
+        except (EOFError, OSError) as exc:  # TimeoutError is an OSError
+            if isinstance(exc, TimeoutError):
+                how = f"no answer within {_START_TIMEOUT_S:g} s"
+            else:
+                how = self._reap()
+            self.close()
+            raise EngineError(
+                f"the evaluation sandbox '{sys.executable} -m cosim.learning.evaluation."
+                f"_sandbox' did not start on this worker ({how}); is loco-cosim installed here?"
+            ) from None
         if reply != "ready":  # pragma: no cover - protocol guard
-            raise RuntimeError(f"sandbox answered {reply!r} to init")
+            raise EngineError(f"the evaluation sandbox answered {reply!r} to init")
 
     def _send(self, payload: bytes) -> None:
         assert self._proc is not None and self._proc.stdin is not None
