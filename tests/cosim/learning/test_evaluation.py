@@ -4,6 +4,7 @@ import argparse
 import math
 import os
 import signal
+import sys
 import time
 
 import numpy as np
@@ -225,3 +226,11 @@ def test_failing_callback_stops_the_batch_and_leaves_the_engine_usable(which, re
     assert _outcomes(engine.evaluate(task, cands)) == _outcomes(
         SerialEngine().evaluate(task, cands)
     )
+
+
+def test_a_sandbox_that_cannot_start_is_an_engine_error(monkeypatch):
+    from cosim.learning.evaluation import Sandbox
+
+    monkeypatch.setattr(sys, "executable", "/bin/false")
+    with pytest.raises(EngineError, match="did not start on this worker .exit code 1."):
+        Sandbox().run(ToyTask(), Candidate((1.0,)), 5.0)
