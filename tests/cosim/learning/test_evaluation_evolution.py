@@ -74,10 +74,10 @@ def test_hooks_and_seed_threshold_in_batches(process_engine):
 KILLED_RUN = textwrap.dedent(
     """
     import sys
-    try:  # the drivers' home after the restructuring
-    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
-except ImportError:
-    from cosim.evolution import EvolutionSettings, GeneSpace, evolve
+    try:
+        from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
+    except ImportError:
+        from cosim.evolution import EvolutionSettings, GeneSpace, evolve
     from cosim.learning.evaluation import DaskEngine, ToyTask
 
     if __name__ == "__main__":
@@ -97,12 +97,13 @@ def test_killed_distributed_evolution_resumes_on_other_workers_to_the_same_resul
     script.write_text(KILLED_RUN)
     ckpt = tmp_path / "ckpt.json"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    log = (tmp_path / "run.log").open("w")
     proc = subprocess.Popen(
         [sys.executable, str(script), str(ckpt)],
         env=env,
         start_new_session=True,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stdout=log,
+        stderr=subprocess.STDOUT,
     )
     state = None
     try:
@@ -118,9 +119,14 @@ def test_killed_distributed_evolution_resumes_on_other_workers_to_the_same_resul
                     break
             time.sleep(0.05)
     finally:
-        os.killpg(proc.pid, signal.SIGKILL)  # the driver, its scheduler and workers
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)  # the driver, its scheduler and workers
+        except ProcessLookupError:
+            pass
         proc.wait()
-    assert state is not None and state["generation"] == 1, "the run was not caught mid-batch"
+        log.close()
+    out = (tmp_path / "run.log").read_text()[-3000:]
+    assert state is not None and state["generation"] == 1, f"not caught mid-batch:\n{out}"
     state = json.loads(ckpt.read_text())
     partial = len(state["batch"]["records"])
     assert 1 <= partial < 5
