@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
+
 from .errors import EvolutionError
 from .result import dump_json
 
@@ -401,6 +403,8 @@ def evolve(
     settings = settings or EvolutionSettings()
     path = None if checkpoint is None else Path(checkpoint)
     saved: dict = {}
+    if path is not None:
+        loco_io.clean_stale_temporaries(path.parent)
     if path is not None and path.exists():
         saved = json.loads(path.read_text())
         evo = GeneticEvolution.from_dict(saved, where=str(path))
