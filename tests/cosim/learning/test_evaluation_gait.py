@@ -135,3 +135,14 @@ def test_every_controller_kind_plugs_in(kind):
     rec = SerialEngine().evaluate(task, candidates_of([(lo + hi) / 2]))[0]
     assert rec.ok, rec.failure
     assert rec.fitness == rec.metrics["distance_m"] >= 0.0
+
+
+def test_a_flipped_robot_is_a_fall_with_fitness_zero():
+    task = GaitTask.build(GaitSpec(morphology="minibot", duration=0.5))
+    assert task.size == 7
+    flips = Candidate((2.507, 0.854, 1.367, 5.126, 0.004, 1.123, 0.211))  # rolls over in 0.5 s
+    walks = Candidate((0.8, 0.6, 0.0, 0.0, 0.6, 0.0, 2.0), index=1)
+    fell, ok = SerialEngine().evaluate(task, [flips, walks])
+    assert fell.failure_kind == "fell" and fell.fitness == 0.0
+    assert fell.metrics["upright"] is False and fell.metrics["distance_m"] > 0
+    assert ok.ok and ok.metrics["upright"] is True
