@@ -11,6 +11,8 @@ of the run; results do not depend on the engine or the number of workers. See
 
 Tasks: :class:`GaitTask` (a compiled controller on an Exudyn robot, fitness = distance;
 carries the controller's C source to remote workers) and :class:`ToyTask` (a cheap stand-in).
+:class:`GaitEvaluator` is the one-at-a-time ``evaluate(genome)`` of a numpy sine gait through
+the co-simulation master (links, delay and loss apply).
 """
 
 from .batch import evolve_batches
@@ -28,6 +30,7 @@ from .engines import (
     make_engine,
 )
 from .gait import CompiledSource, GaitSpec, GaitTask, controller_kinds
+from .master import GaitEvaluator
 from .records import (
     FAILURE_KINDS,
     Candidate,
@@ -53,6 +56,7 @@ __all__ = [
     "EvaluationFailed",
     "EvaluationRecord",
     "Evaluator",
+    "GaitEvaluator",
     "GaitSpec",
     "GaitTask",
     "ProcessEngine",
