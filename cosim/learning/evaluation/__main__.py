@@ -1,6 +1,6 @@
 """``python -m cosim.learning.evaluation evolve``: evolve a compiled controller on a robot.
 
-The GA/ES hybrid (:func:`cosim.evolution.evolve`) over the parameter vector of a compiled
+The GA/ES hybrid (:func:`cosim.learning.evolution.evolve`) over the parameter vector of a compiled
 controller (:class:`GaitTask`), every generation evaluated as a batch on the chosen engine
 (``--engine serial|process|dask --workers N --scheduler ADDR --eval-timeout S``). With
 ``--checkpoint`` the run resumes from the file (on any engine); ``--out`` receives a JSON
@@ -49,11 +49,7 @@ def _evolve(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
 
     from ...errors import CosimError
     from ...result import dump_json
-
-    try:  # the drivers' new home (restructuring), else the old module
-        from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
-    except ImportError:
-        from cosim.evolution import EvolutionSettings, GeneSpace, evolve
+    from ..evolution import EvolutionSettings, GeneSpace, evolve
     from .records import EvaluationError
 
     try:

@@ -1,6 +1,6 @@
 """Generations of the GA/ES hybrid evaluated as batches on an engine, checkpointed exactly.
 
-:func:`evolve_batches` is what ``cosim.evolution.evolve(..., engine=...)`` runs. Per
+:func:`evolve_batches` is what ``cosim.learning.evolution.evolve(..., engine=...)`` runs. Per
 generation it takes every pending candidate (:meth:`GeneticEvolution.pending`), asks the
 operator hook ``before`` (skip = fitness 0), evaluates the rest as one batch and then tells
 the fitnesses in index order (so the random generator of breeding and of seeding replacements
@@ -50,7 +50,7 @@ def evolve_batches(
     log: list[dict] | None = None,
     saved: dict | None = None,
 ) -> None:
-    """Run ``evo`` (a :class:`cosim.evolution.GeneticEvolution`) to the end, batch by batch.
+    """Run ``evo`` (a :class:`~cosim.learning.evolution.GeneticEvolution`) to the end, by batches.
 
     Parameters
     ----------
@@ -63,7 +63,7 @@ def evolve_batches(
     path : Path, optional
         Checkpoint file.
     before, after : callable, optional
-        Operator hooks of :func:`cosim.evolution.evolve`.
+        Operator hooks of :func:`cosim.learning.evolution.evolve`.
     bar : tqdm, optional
         Bar over all evaluations (updated per told candidate).
     log : list, optional

@@ -11,11 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-try:  # the drivers' home after the restructuring
-    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
-except ImportError:
-    from cosim.evolution import EvolutionSettings, GeneSpace, evolve
 from cosim.learning.evaluation import ProcessEngine, SerialEngine, ToyTask
+from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
 
 SPACE = GeneSpace(("a", "b", "c"), (0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
 SETTINGS = EvolutionSettings(population=6, elites=1, generations=3, seed=5)
@@ -74,10 +71,7 @@ def test_hooks_and_seed_threshold_in_batches(process_engine):
 KILLED_RUN = textwrap.dedent(
     """
     import sys
-    try:
-        from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
-    except ImportError:
-        from cosim.evolution import EvolutionSettings, GeneSpace, evolve
+    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
     from cosim.learning.evaluation import DaskEngine, ToyTask
 
     if __name__ == "__main__":
