@@ -22,6 +22,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .adapters import distributed_cpg
 from .adapters.controller import ControllerComponent
 from .links import LinkSettings
@@ -29,7 +31,13 @@ from .master import Master
 from .metrics import PhaseLagError
 from .registry import Registry
 
-__all__ = ["CONTROLLERS", "ControllerContext", "oscillator_controller"]
+__all__ = [
+    "CONTROLLERS",
+    "INITIAL_PHASES",
+    "ControllerContext",
+    "initial_phases",
+    "oscillator_controller",
+]
 
 
 @dataclass(frozen=True)
@@ -52,6 +60,8 @@ class ControllerContext:
         Step of every controller component (s).
     plant
         Name of the plant component (inputs ``q_ref``, outputs ``q``).
+    seed, initial_phases
+        The run's seed and how oscillators start (:func:`initial_phases`).
     """
 
     master: Master
@@ -62,16 +72,32 @@ class ControllerContext:
     link: LinkSettings
     control_step: float
     plant: str = "plant"
+    seed: int = 0
+    initial_phases: str = "random"
 
 
 CONTROLLERS: Registry[dict] = Registry("controller")
+
+#: How the CPG's oscillators start (:func:`initial_phases`).
+INITIAL_PHASES = ("random", "zero")
+
+
+def initial_phases(kind: str, seed: int, n: int) -> np.ndarray:
+    """Initial CPG phases (rad): seeded uniform draws in [0, 2 pi) or all zero.
+
+    The generator is ``numpy.random.default_rng([seed, 7919])``, a stream of its own so that
+    the links' random draws (seeded by ``seed`` alone) do not change with the robot's size.
+    """
+    if kind == "zero":
+        return np.zeros(n)
+    return np.random.default_rng([seed, 7919]).uniform(0.0, 2 * np.pi, n)
 
 
 def _cpg(ctx: ControllerContext) -> dict:
     """Distributed CPG: one oscillator component per module, coupled over the links."""
     m, names, nodes, edges = ctx.master, ctx.names, list(ctx.nodes), list(ctx.edges)
     net, p = ctx.gait.network(nodes, edges)
-    x0 = net.initial_state(phi=0.0, r=0.0, x=0.0)
+    x0 = net.initial_state(phi=initial_phases(ctx.initial_phases, ctx.seed, net.n), r=0.0, x=0.0)
     cpg = distributed_cpg(net, p, x0, link=ctx.link, step=ctx.control_step)
     cpg.add_to(m)
     cpg.drive(m, f"{ctx.plant}.q_ref")

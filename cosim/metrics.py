@@ -23,7 +23,16 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Distance", "Falls", "Heading", "Metric", "PhaseLagError", "Speed", "joint_phases"]
+__all__ = [
+    "Distance",
+    "Falls",
+    "Heading",
+    "Metric",
+    "Track",
+    "PhaseLagError",
+    "Speed",
+    "joint_phases",
+]
 
 
 @runtime_checkable
@@ -169,6 +178,46 @@ class Falls:
         return self.count
 
 
+class Track:
+    """Track of the marker: net displacement, path length, lateral and heading drift.
+
+    Keeps every observed position and heading; :meth:`value` is
+    :func:`cosim.trajectory.path_metrics` of them (see there for the definitions).
+
+    Parameters
+    ----------
+    position, heading
+        Position output (m, at least x and y) and heading output (rad), e.g.
+        ``"plant.position"`` and ``"plant.heading"``.
+    """
+
+    def __init__(self, position: str, heading: str) -> None:
+        self.addresses = (position, heading)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every observation."""
+        self._t: list[float] = []
+        self._xy: list[tuple[float, float]] = []
+        self._psi: list[float] = []
+
+    def observe(self, t: float, outputs: Mapping[str, np.ndarray]) -> None:
+        """Take the outputs valid at ``t`` (s)."""
+        p = outputs[self.addresses[0]]
+        self._t.append(t)
+        self._xy.append((p.item(0), p.item(1)))
+        self._psi.append(outputs[self.addresses[1]].item(0))
+
+    def value(self) -> dict:
+        """:class:`cosim.trajectory.PathMetrics` as a dict (m, rad, cm/s)."""
+        from .trajectory import path_metrics
+
+        if len(self._t) < 2:
+            return {}
+        t, xy, psi = (np.asarray(v) for v in (self._t, self._xy, self._psi))
+        return path_metrics(t, xy, psi).as_dict()
+
+
 def joint_phases(t: np.ndarray, q: np.ndarray):
     """Phases of measured joint angles from their peaks, trimmed to where all are defined.
 
@@ -260,7 +309,7 @@ class PhaseLagError:
             ``per_pair_sd_rad`` (circular SD of each lag) and ``per_pair_lag_rad`` (circular
             mean of each lag).
         """
-        from oscillators.analysis import phase_differences, phases_from_states
+        from oscillators.analysis import locked_pattern, phase_differences, phases_from_states
 
         t = np.asarray(self._t)
         phi = np.asarray(self._phi)
@@ -276,4 +325,6 @@ class PhaseLagError:
             "per_pair_mean_error_rad": np.abs(lock.error).tolist(),
             "per_pair_sd_rad": lock.circular_sd.tolist(),
             "per_pair_lag_rad": lock.mean.tolist(),
+            "pattern": {**(pattern := locked_pattern(lock)).as_dict(),
+                        "description": pattern.describe()},
         }

@@ -23,6 +23,8 @@ import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 
+from loco_io import read_text
+
 from .durations import parse_duration
 from .errors import CosimError, ScenarioError
 from .experiment import Outputs, RunConfig, Timing
@@ -32,7 +34,15 @@ from .links import GilbertElliott, LinkSettings
 __all__ = ["is_scenario_file", "load_scenario", "scenario_from_mapping"]
 
 _TABLES = {
-    "experiment": {"morphology", "duration", "controller", "cof", "contact", "seed"},
+    "experiment": {
+        "morphology",
+        "duration",
+        "controller",
+        "cof",
+        "contact",
+        "seed",
+        "initial_phases",
+    },
     "timing": {"tick", "control_step", "plant_step"},
     "link": {"period", "delay", "jitter", "loss", "policy", "outages", "burst", "seed"},
     "gait": {"frequency", "amplitude", "offset", "phase", "weight", "a_r", "a_x"},
@@ -41,10 +51,7 @@ _TABLES = {
 
 
 def _read(path: Path) -> dict:
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ScenarioError(f"scenario {str(path)!r}: cannot read the file ({e})") from e
+    text = read_text(path, "scenario", ScenarioError)
     try:
         if path.suffix in (".yaml", ".yml"):
             import yaml
@@ -122,6 +129,7 @@ def scenario_from_mapping(
             cof=float(exp.get("cof", 0.8)),
             contact=str(exp.get("contact", "default")),
             seed=int(exp.get("seed", 0)),
+            initial_phases=str(exp.get("initial_phases", "random")),
             timing=Timing(**timing),
             outputs=Outputs(**data.get("outputs", {})),
         )

@@ -13,12 +13,12 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+import loco_io
 from hardware.errors import HardwareError
 
 DESCRIPTION = """Camera calibration from checkerboard images, the camera's pose over the floor,
@@ -36,11 +36,7 @@ class UsageError(Exception):
     """A bad argument or input file (reported as one line, exit status 2)."""
 
 
-class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line (``prog: error: ...``), exit status 2."""
-
-    def error(self, message: str) -> NoReturn:  # noqa: D102 - argparse's hook
-        self.exit(2, f"{self.prog}: error: {message}\n")
+_Parser = loco_io.ArgumentParser  # one-line errors (``prog: error: ...``), exit status 2
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -13,16 +13,17 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+import loco_io
 from identification.errors import CalibrationFileError
 
 __all__ = ["MAX_FILE_BYTES", "open_text", "read_text_file"]
 
-MAX_FILE_BYTES = 512 * 1024**2
+MAX_FILE_BYTES = loco_io.MAX_INPUT_BYTES
 """Largest input file read (bytes); sweeps and traces are far smaller."""
 
 
 def read_text_file(path: str | Path, hint: str = "check the path") -> str:
-    """The text of a UTF-8 file (a BOM is skipped).
+    """The text of a UTF-8 file (:func:`loco_io.read_text`; a BOM is skipped).
 
     Parameters
     ----------
@@ -37,28 +38,12 @@ def read_text_file(path: str | Path, hint: str = "check the path") -> str:
         Missing, a folder, larger than :data:`MAX_FILE_BYTES`, or not UTF-8 text (the line of
         the first bad byte is named).
     """
-    path = Path(path)
-    if path.is_dir():
-        raise CalibrationFileError(path, "is a folder, not a file; give the file's path")
-    if not path.is_file():
-        raise CalibrationFileError(path, f"file not found; {hint}")
-    size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        raise CalibrationFileError(
-            path, f"file is {size / 1024**2:.0f} MiB, larger than the {MAX_FILE_BYTES // 1024**2} "
-            "MiB an input file may have"
-        )
-    data = path.read_bytes()
-    try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = data[: exc.start].count(b"\n") + 1
-        raise CalibrationFileError(
-            path,
-            f"not UTF-8 (byte 0x{data[exc.start]:02x} at offset {exc.start}); save the file "
-            "as UTF-8",
-            row=line,
-        ) from None
+    return loco_io.read_text(
+        path,
+        max_bytes=MAX_FILE_BYTES,
+        hint=hint,
+        error=lambda e: CalibrationFileError(Path(path), e.reason, row=e.line),
+    )
 
 
 @contextmanager

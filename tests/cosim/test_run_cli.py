@@ -29,12 +29,22 @@ def test_durations_accepted(text, seconds):
     assert parse_duration(text) == pytest.approx(seconds, rel=1e-12)
 
 
-@pytest.mark.parametrize("text", ["50", "5 sec", "-5ms", "ms", "1.2.3s", "", "50mss", "inf s"])
+@pytest.mark.parametrize("text", ["50", "5 sec", "ms", "1.2.3s", "", "50mss", "inf s"])
 def test_malformed_durations_list_accepted_forms(text):
     with pytest.raises(DurationError) as info:
         parse_duration(text, "--delay")
     assert "--delay" in str(info.value)
     assert "50ms" in str(info.value) and "2min" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [("-5ms", "cannot be negative"), ("1e-400s", "too small"), ("-0.1s", "cannot be negative")],
+)
+def test_negative_and_underflowing_durations_say_so(text, needle):
+    with pytest.raises(DurationError, match=needle) as info:
+        parse_duration(text, "--delay")
+    assert "--delay" in str(info.value)
 
 
 def test_cli_rejects_bad_values_with_clear_errors(capsys):
@@ -274,7 +284,7 @@ def test_params_file_sets_the_gait(tmp_path, capsys):
         assert needle in err and "gait.toml" in err
     with pytest.raises(SystemExit):
         main(["ybot", "--params", str(tmp_path / "missing.toml"), "--quiet"])
-    assert "cannot read" in capsys.readouterr().err
+    assert "file not found" in capsys.readouterr().err
     gait.write_text("frequency = 1.0\namplitude = [0.1, 0.2]\n")  # the Y-bot has 4 modules
     with pytest.raises(SystemExit):
         main(["ybot", "--params", str(gait), "--quiet", "--duration", "0.1s", "--no-plot"])
