@@ -17,12 +17,14 @@ import logging
 import sys
 import time
 
+import loco_io
+
 from .cli import add_engine_arguments, engine_from_args
 from .gait import GaitSpec, GaitTask, controller_kinds
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = loco_io.ArgumentParser(
         prog="python -m cosim.learning.evaluation",
         description="Evaluation engine drivers (see docs/evaluation.md).",
     )
