@@ -1,4 +1,4 @@
-"""Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
+"""Exudyn multibody models of Y1 and YaMoR modular robots and the HOAP-3 humanoid, as data."""
 
 import multibody._exudyn  # noqa: F401  (first: Exudyn's fast build)
 from multibody._contact import CONTACT_MODELS
@@ -13,7 +13,30 @@ from multibody._gaits import (
     run_gait,
     validation_gaits,
 )
+from multibody._humanoid_build import FallLimits, HumanoidSim, build_humanoid, humanoid_settings
+from multibody._humanoid_gait import (
+    LEG_ORDER,
+    ReferenceGait,
+    WalkPlan,
+    WalkResult,
+    inside_polygon,
+    perturbed_runs,
+    plan_walk,
+    run_trajectory,
+)
+from multibody._humanoid_model import (
+    HUMANOIDS,
+    FootSpec,
+    HumanoidBody,
+    HumanoidJoint,
+    HumanoidModel,
+    MassPiece,
+    builtin_humanoids,
+    load_humanoid,
+    parse_humanoid,
+)
 from multibody._icf import IcfResult, icf_experiment
+from multibody._leg_kinematics import LegGeometry, leg_fk, leg_ik
 from multibody._loader import (
     MORPHOLOGIES,
     builtin_morphologies,
@@ -28,9 +51,36 @@ from multibody._render import Recording, RenderSettings, render_clip, save_anima
 from multibody._sensors import PotentiometerModel, Sensors
 from multibody._settings import CONTACT_PRESETS, ContactSettings, SimSettings, SolverSettings
 from multibody._sim import RobotSim, build_robot
+from multibody._zmp_preview import PreviewSettings, ZmpPreview
 from multibody.errors import MorphologyError, MultibodyError, SettingsError, SimulationDiverged
 
 __all__ = [
+    "HUMANOIDS",
+    "LEG_ORDER",
+    "LegGeometry",
+    "PreviewSettings",
+    "ReferenceGait",
+    "WalkPlan",
+    "WalkResult",
+    "ZmpPreview",
+    "inside_polygon",
+    "leg_fk",
+    "leg_ik",
+    "perturbed_runs",
+    "plan_walk",
+    "run_trajectory",
+    "FallLimits",
+    "FootSpec",
+    "HumanoidBody",
+    "HumanoidJoint",
+    "HumanoidModel",
+    "HumanoidSim",
+    "MassPiece",
+    "build_humanoid",
+    "builtin_humanoids",
+    "humanoid_settings",
+    "load_humanoid",
+    "parse_humanoid",
     "CONTACT_MODELS",
     "CONTACT_PRESETS",
     "GAITS",
