@@ -42,7 +42,7 @@ from loco_io.errors import (
     OutputPathError,
     ResourceLimitError,
 )
-from loco_io.files import MAX_INPUT_BYTES, read_text
+from loco_io.files import MAX_INPUT_BYTES, read_json, read_text
 
 __all__ = [
     "ACCEPTED_FORMS",
@@ -69,6 +69,7 @@ __all__ = [
     "number_argument",
     "open_atomic",
     "parse_duration",
+    "read_json",
     "read_text",
     "save_figure",
     "write_bytes",

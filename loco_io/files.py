@@ -7,12 +7,13 @@ that is not UTF-8 get the same one-line reason everywhere instead of a traceback
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from pathlib import Path
 
 from loco_io.errors import InputFileError
 
-__all__ = ["MAX_INPUT_BYTES", "read_text"]
+__all__ = ["MAX_INPUT_BYTES", "read_json", "read_text"]
 
 #: Largest input text file read whole (bytes): 512 MiB (sweeps and traces are far smaller).
 MAX_INPUT_BYTES = 512 * 2**20
@@ -81,3 +82,26 @@ def _read(p: Path, what: str, max_bytes: int, hint: str) -> str:
             p, what, f"not UTF-8 (byte 0x{data[e.start]:02x} at offset {e.start}); save the "
             "file as UTF-8", line=line,
         ) from None
+
+
+def read_json(
+    path: str | Path,
+    what: str = "file",
+    error: type[Exception] | Callable[[InputFileError], Exception] | None = None,
+):
+    """The parsed JSON of ``path`` (:func:`read_text`), or a one-line reason.
+
+    A file that does not parse (for example a checkpoint cut short by a killed process) is
+    named with the line and column, and the message says that deleting it starts afresh.
+    """
+    text = read_text(path, what, error)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        exc = InputFileError(
+            Path(path), what, f"is not valid JSON ({e.msg} at column {e.colno}); it may have been "
+            "cut short by a killed run: delete it to start afresh", line=e.lineno,
+        )
+        if error is None:
+            raise exc from None
+        raise (error(str(exc)) if isinstance(error, type) else error(exc)) from None

@@ -137,3 +137,17 @@ class BoardEvaluator:
             {"distance_m": distance, "fitness": fitness, "marker_found": end is not None}
         )
         return fitness
+
+
+if __name__ == "__main__":
+    import sys
+
+    from .._commands import library_module
+
+    sys.exit(
+        library_module(
+            "cosim.learning.embodied",
+            __doc__,
+            "examples/51_embodied_evolution_board.py (thesis 5.3.2)",
+        )
+    )

@@ -25,7 +25,6 @@ seeded only with candidates above a threshold"), up to ``max_seed_tries`` evalua
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -406,7 +405,7 @@ def evolve(
     if path is not None:
         loco_io.clean_stale_temporaries(path.parent)
     if path is not None and path.exists():
-        saved = json.loads(path.read_text())
+        saved = loco_io.read_json(path, "evolution checkpoint", EvolutionError)
         evo = GeneticEvolution.from_dict(saved, where=str(path))
         for what, mine, theirs in (
             ("space", space, evo.space),
@@ -488,3 +487,11 @@ def genome_to_sine_gait(genome: np.ndarray, n_joints: int):
         )
     per = g[:-1].reshape(n_joints, 3)
     return SineGait(tuple(per[:, 0]), tuple(per[:, 2]), float(g[-1]), tuple(per[:, 1]))
+
+
+if __name__ == "__main__":  # python -m cosim.learning.evolution: the engine's evolve command
+    import sys
+
+    from .evaluation.__main__ import main
+
+    sys.exit(main(["evolve", *sys.argv[1:]]))

@@ -19,7 +19,6 @@ and continues where it stopped, with the robot starting from rest at the first n
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -220,7 +219,7 @@ class _Log:
         if path is not None:
             loco_io.clean_stale_temporaries(path.parent)
         if path is not None and path.exists():
-            data = json.loads(path.read_text())
+            data = loco_io.read_json(path, "online search log", EvolutionError)
             if data.get("kind") != kind or data.get("meta") != meta:
                 raise EvolutionError(
                     f"{path}: this log was written by a {data.get('kind')!r} run with "
@@ -335,4 +334,16 @@ def _result(entries: list[dict], converged: bool) -> OnlineResult:
     best = max(entries, key=lambda e: e["speed"])
     return OnlineResult(
         np.array([best["amplitude"], best["lag"]]), float(best["speed"]), entries, converged
+    )
+
+
+if __name__ == "__main__":
+    import sys
+
+    from .._commands import library_module
+
+    sys.exit(
+        library_module(
+            "cosim.learning.online", __doc__, "examples/52_online_powell_snake.py (paper 5.2)"
+        )
     )

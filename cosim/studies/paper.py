@@ -325,3 +325,17 @@ def delay_trial(
     lag = _final_lag(setup, setup.initial_state(start, seed), link, duration, body, seed, desired)
     err = np.asarray(lag["per_pair_mean_error_rad"])
     return float(err.mean()), float(err.max())
+
+
+if __name__ == "__main__":
+    import sys
+
+    from .._commands import library_module
+
+    sys.exit(
+        library_module(
+            "cosim.studies.paper",
+            __doc__,
+            "examples/40_cosim_fig8_convergence.py or examples/41_cosim_fig9_delay.py",
+        )
+    )

@@ -78,3 +78,34 @@ def test_exudyn_banner_stays_off_stdout(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "exudyn" not in r.stdout.lower()
     assert r.stdout.startswith("robot ybot")
+
+
+@pytest.mark.parametrize(
+    "module",
+    ["cosim.run", "cosim.board", "cosim.learning.evolution", "cosim.evolution",
+     "cosim.learning.online", "cosim.learning.embodied", "cosim.studies.paper",
+     "cosim.learning.evaluation", "oscillators", "multibody.render", "hardware.board",
+     "hardware.camera", "hardware.sweeps", "identification.calibrate", "identification.filter",
+     "identification.synth"],
+)
+def test_every_python_m_entry_answers_help(module, tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    r = subprocess.run([sys.executable, "-W", "ignore", "-m", module, "--help"],
+                       capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("usage: python -m"), r.stdout[:200]
+
+
+def test_a_truncated_evolution_checkpoint_is_a_one_line_error(tmp_path):
+    ck = tmp_path / "evo.json"
+    ck.write_text('{"version": 1, "population": [[0.1, 0.2')  # a killed writer's half file
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    r = subprocess.run(
+        [sys.executable, "-W", "ignore", "-m", "cosim.learning.evolution", "--checkpoint",
+         str(ck), "--population", "2", "--elites", "0", "--generations", "1", "--duration",
+         "1s"], capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
+    )
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "not valid JSON" in lines[0] and "evo.json" in lines[0]
+    assert "Traceback" not in r.stderr

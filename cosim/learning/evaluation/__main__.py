@@ -32,12 +32,24 @@ def _parser() -> argparse.ArgumentParser:
     e = sub.add_parser("evolve", help="evolve a compiled controller's parameters on a robot")
     e.add_argument("--morphology", default="ybot", help="built-in name or file (default ybot)")
     e.add_argument("--controller", default="sinusoidal", choices=controller_kinds())
-    e.add_argument("--duration", type=float, default=10.0, help="s per evaluation (10)")
-    e.add_argument("--cof", type=float, default=0.8, help="friction coefficient (0.8)")
-    e.add_argument("--population", type=int, default=50, help="candidates per generation (50)")
-    e.add_argument("--elites", type=int, default=2, help="elites carried over (2)")
-    e.add_argument("--generations", type=int, default=20, help="generations (20)")
-    e.add_argument("--seed", type=int, default=0, help="run seed (0)")
+    e.add_argument(
+        "--duration", type=loco_io.duration_argument(), default=10.0,
+        help="simulated time per evaluation, e.g. 10s (default 10s)",
+    )
+    e.add_argument(
+        "--cof", type=loco_io.number_argument(0.0), default=0.8, help="friction coefficient (0.8)"
+    )
+    e.add_argument(
+        "--population", type=loco_io.integer_argument(2), default=50,
+        help="candidates per generation (50)",
+    )
+    e.add_argument(
+        "--elites", type=loco_io.integer_argument(0), default=2, help="elites carried over (2)"
+    )
+    e.add_argument(
+        "--generations", type=loco_io.integer_argument(1), default=20, help="generations (20)"
+    )
+    e.add_argument("--seed", type=loco_io.integer_argument(0), default=0, help="run seed (0)")
     e.add_argument("--checkpoint", default=None, help="JSON checkpoint, resumed when it exists")
     e.add_argument("--out", default=None, help="write the JSON summary here")
     e.add_argument("--progress", action="store_true", help="progress bars")
