@@ -50,6 +50,12 @@ _TABLES = {
 }
 
 
+def _integer(value, what: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ScenarioError(f"{what} must be an integer, got {value!r}")
+    return value
+
+
 def _read(path: Path) -> dict:
     text = read_text(path, "scenario", ScenarioError)
     try:
@@ -128,7 +134,7 @@ def scenario_from_mapping(
             gait=gait,
             cof=float(exp.get("cof", 0.8)),
             contact=str(exp.get("contact", "default")),
-            seed=int(exp.get("seed", 0)),
+            seed=_integer(exp.get("seed", 0), "[experiment] seed"),
             initial_phases=str(exp.get("initial_phases", "random")),
             timing=Timing(**timing),
             outputs=Outputs(**data.get("outputs", {})),
