@@ -1,8 +1,15 @@
 """MJCF of a :class:`multibody.Morphology` for the MuJoCo peer reference (benchmark only).
 
 Same bodies (rigid clusters of blocks with the same masses), hinges, PD gains and torque limits
-as the Exudyn model; MuJoCo's soft box-plane contact with the same friction coefficient. The
-servo speed limit (back-EMF) is not modelled here.
+as the Exudyn model; MuJoCo's soft box-plane contact with the same friction coefficient.
+
+The servo law of the Exudyn model, ``T = clip(clip(-(k e + d w), -tau, tau) - tau w / w_nl,
+-tau, tau)``, is built from MuJoCo's own actuators: a torque-limited position servo (kp = k,
+kv = d, force range +-tau), a velocity actuator at zero command with kv = tau / w_nl (the
+back-EMF: torque falls linearly to 0 at the no-load speed), and the joint's
+``actuatorfrcrange`` +-tau (the current limit on their sum). What differs (``DIFFERENCES``): no
+dead band, set-points held for 10 ms (zero-order hold), MuJoCo's soft box-plane contact instead
+of Hunt-Crossley corner spheres.
 """
 
 from __future__ import annotations
@@ -13,6 +20,13 @@ from collections import deque
 import numpy as np
 
 from multibody import Morphology, SineGait
+
+#: What the twin does not share with the Exudyn model (printed by the benchmark).
+DIFFERENCES = (
+    "no servo dead band (0.5 deg in Exudyn)",
+    "set-points held over each 10 ms interval (Exudyn default: extrapolated first-order hold)",
+    "MuJoCo soft box-plane contact (Exudyn: Hunt-Crossley spheres on the bottom corners)",
+)
 
 
 def _quat(rot: np.ndarray) -> str:
@@ -99,7 +113,11 @@ def morphology_to_mjcf(morph: Morphology, cof: float = 0.8, timestep: float = 1e
             # child = segment b rotates +q about the axis relative to a; flip if child is a
             if body_of[(m, "b")] != ci:
                 a_loc = -a_loc
-            joint = [f'<joint name="{m}" type="hinge" pos="{_vec(o_loc)}" axis="{_vec(a_loc)}"/>']
+            tau = pt.servo.max_torque
+            joint = [
+                f'<joint name="{m}" type="hinge" pos="{_vec(o_loc)}" axis="{_vec(a_loc)}" '
+                f'actuatorfrcrange="{-tau} {tau}" actuatorfrclimited="true"/>'
+            ]
         inner = joint + geoms(ci)
         for ch in children[ci]:
             inner += body(ch, ci)
@@ -112,6 +130,11 @@ def morphology_to_mjcf(morph: Morphology, cof: float = 0.8, timestep: float = 1e
             f'<position joint="{m}" kp="{s.stiffness}" kv="{s.damping}" forcelimited="true" '
             f'forcerange="{-s.max_torque} {s.max_torque}" ctrlrange="{s.q_min} {s.q_max}" '
             'ctrllimited="true"/>'
+        )
+    for m in morph.module_names:  # back-EMF: -tau / w_nl * w (zero command), summed and clipped
+        s = morph.part(m).part_type.servo
+        acts.append(
+            f'<velocity joint="{m}" kv="{s.max_torque / s.no_load_speed}" ctrllimited="false"/>'
         )
     return "\n".join(
         [
@@ -131,7 +154,8 @@ def morphology_to_mjcf(morph: Morphology, cof: float = 0.8, timestep: float = 1e
 
 
 def run_mujoco_gait(morph: Morphology, gait: SineGait, duration: float, timestep: float = 1e-3):
-    """Drive the MuJoCo twin with ``gait`` (set-points every 10 ms); return (rtf, displacement)."""
+    """Drive the MuJoCo twin with ``gait`` (set-points every 10 ms, amplitudes ramped in over
+    1 s as ``run_gait``); return (real-time factor in CPU time, marker-body displacement, m)."""
     import mujoco
 
     model = mujoco.MjModel.from_xml_string(morphology_to_mjcf(morph, timestep=timestep))
@@ -140,12 +164,13 @@ def run_mujoco_gait(morph: Morphology, gait: SineGait, duration: float, timestep
     p0 = data.xpos[1].copy()
     sub = int(round(0.01 / timestep))
     n = int(round(duration / 0.01))
-    t0 = time.perf_counter()
+    t0 = time.process_time()
+    nj = len(morph.module_names)
     for k in range(n):
-        data.ctrl[:] = gait.targets(k * 0.01)
+        data.ctrl[:nj] = gait.targets(k * 0.01)
         for _ in range(sub):
             mujoco.mj_step(model, data)
-    wall = time.perf_counter() - t0
+    wall = time.process_time() - t0
     if not np.all(np.isfinite(data.qpos)):
         raise RuntimeError("MuJoCo run diverged")
     return n * 0.01 / wall, data.xpos[1] - p0

@@ -1,69 +1,100 @@
 """Multibody speed and accuracy: real-time factors of Minibot, Y-bot and Lizard at the default
-settings, the same Y-bot body in MuJoCo (peer reference, measured in this run), and the crawl
-distance error of the default and "sweep" settings against a stiff small-step reference.
+settings and at the 0.2.0 defaults (same bodies, same gaits, same run), the same Y-bot body in
+MuJoCo (peer reference, measured in this run, also at equal accuracy), and the crawl distance
+error of the defaults against a stiff small-step reference.
 
-Prints ``BENCH <name> <value>`` lines:
+Speeds are CPU time (``time.process_time``): simulated s per CPU s, one core, driven like a
+co-simulation master (set-points every 10 ms); each gait is run ``repeats`` times, the default
+and the 0.2.0 preset interleaved, best of each. Prints ``BENCH <name> <value>`` lines:
 
-* ``minibot_rtf``, ``ybot_rtf``, ``lizard_rtf``   simulated s per wall s, default settings, one
-  core, driven like a co-simulation master (set-points every 10 ms), first validation gait
-* ``mujoco_ybot_rtf``                 MuJoCo twin of the same Y-bot (1 ms, implicitfast)
-* ``ybot_rtf_ratio_to_mujoco``        ybot_rtf / mujoco_ybot_rtf
-* ``<robot>_distance_error_vs_reference_pct``   max over the 4 validation gaits of
-  |d_default - d_ref| / |d_ref| (xy crawl displacement; reference 0.5 ms, tol 1e-4)
-* ``ybot_sweep_rtf``, ``ybot_sweep_distance_error_vs_reference_pct``   the softer preset, its
-  error measured against the same (validated-contact) reference
-* ``<robot>_rtf_ceiling_no_contact``   the engine's floor cost made visible: the same body and
-  solver settings with no contact, no gravity and zero set-points (one Newton iteration per
-  2 ms step, no Jacobian after the first), driven the same way; no gait on this body can run
-  faster at these settings in this Exudyn build
+* ``minibot_rtf``, ``ybot_rtf``, ``lizard_rtf``  mean over the four validation gaits, defaults
+* ``<robot>_speedup_vs_v0_2``          mean over the four gaits of rtf(default) / rtf(0.2.0)
+* ``mujoco_ybot_rtf``                  MuJoCo twin of the Y-bot at 1 ms (mean over the gaits)
+* ``ybot_rtf_ratio_to_mujoco``         ybot_rtf / mujoco_ybot_rtf
+* ``mujoco_ybot_rtf_equal_accuracy``   the twin at its largest step whose crawl (mean xy
+  distance over the four gaits) is within 5 % of its own converged result (finest step)
+* ``ybot_rtf_ratio_to_mujoco_equal_accuracy``  Exudyn's fastest preset (default or 0.2.0) within
+  5 % of its own stiff reference, against that MuJoCo figure
+* ``<robot>_distance_error_vs_reference_pct``  max over the gaits of |d - d_ref| / |d_ref|
+  (xy crawl displacement; reference 0.5 ms, tolerance 1e-4, the same feed)
+* ``ybot_sweep_rtf``, ``ybot_sweep_distance_error_vs_reference_pct``  the softer contact preset
+  (first gait), its error against the validated-contact reference
+* ``<robot>_rtf_ceiling_no_contact``  the same body without contact, gravity or set-point
+  changes: the engine's floor for this body
 
-Usage: ``python benchmarks/bench_multibody.py [--quick]`` (quick: 3 s gaits, < 1 min).
+Each robot's per-gait work (steps, Newton iterations, Jacobians per simulated second) is printed
+as ``#`` lines, and where a target is missed, by how much.
+
+Usage: ``python benchmarks/bench_multibody.py [--quick]`` (quick: 3 s gaits, one repeat).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _multibody_mujoco import run_mujoco_gait  # noqa: E402
+from _multibody_mujoco import DIFFERENCES, run_mujoco_gait  # noqa: E402
 
 from multibody import (  # noqa: E402
     ContactSettings,
     SimSettings,
     build_robot,
+    fastest_accurate,
+    largest_accurate_step,
     load_morphology,
     run_gait,
     validation_gaits,
 )
 
+ROBOTS = ("minibot", "ybot", "lizard")
+#: real-time factor on one quiet core, and speed-up over the 0.2.0 defaults (issue 13)
+TARGET_RTF = {"minibot": 15.0, "ybot": 8.0, "lizard": 10.0}
+TARGET_SPEEDUP = {"minibot": 2.0, "ybot": 2.0, "lizard": 1.5}
+TARGET_RATIO_EQUAL_ACCURACY = 0.5
+TOLERANCE = 0.05
+MUJOCO_STEPS = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
 
-def rtf(name: str, settings: SimSettings, duration: float, repeats: int) -> float:
-    """Best-of-``repeats`` real-time factor of the first validation gait (wall clock).
 
-    Also prints the solver's work per simulated second and the CPU time per Newton iteration
-    (Jacobians included), the figures that explain the real-time factor.
-    """
-    sim = build_robot(load_morphology(name), settings)
-    gait = validation_gaits(name)[0]
-    best, cpu = 0.0, np.inf
-    for _ in range(repeats):
-        c0 = time.process_time()
-        best = max(best, run_gait(sim, gait, duration).real_time_factor)
-        cpu = min(cpu, time.process_time() - c0)
+@dataclass
+class Run:
+    """One gait at one setting: CPU real-time factor, xy displacement (m), work per second."""
+
+    rtf: float
+    displacement: np.ndarray
+    per_s: dict
+
+
+def _run(sim, gait, duration: float) -> Run:
+    c0 = time.process_time()
+    r = run_gait(sim, gait, duration)
+    cpu = time.process_time() - c0
     st = sim.solver_statistics()
-    per_s = ", ".join(f"{k} {v / duration:.0f}" for k, v in st.items())
-    print(
-        f"# {name}: per simulated second {per_s}; CPU real-time factor {duration / cpu:.2f}, "
-        f"{1e6 * cpu / st['newton_iterations']:.0f} us CPU per Newton iteration",
-        flush=True,
-    )
-    return best
+    return Run(duration / cpu, r.displacement[:2], {k: v / duration for k, v in st.items()})
+
+
+def interleaved(name: str, presets: dict, duration: float, repeats: int) -> dict[str, list[Run]]:
+    """Every validation gait at every preset, the presets interleaved, best CPU time of each."""
+    morph = load_morphology(name)
+    sims = {k: build_robot(morph, s) for k, s in presets.items()}
+    out: dict[str, list[Run]] = {k: [] for k in presets}
+    for g in validation_gaits(name):
+        best: dict[str, Run] = {}
+        for _ in range(repeats):
+            for k, sim in sims.items():
+                r = _run(sim, g, duration)
+                if k not in best or r.rtf > best[k].rtf:
+                    best[k] = r
+        for k in presets:
+            out[k].append(best[k])
+    return out
 
 
 def displacements(name: str, settings: SimSettings, duration: float) -> list[np.ndarray]:
@@ -72,24 +103,45 @@ def displacements(name: str, settings: SimSettings, duration: float) -> list[np.
     return [run_gait(sim, g, duration).displacement[:2] for g in validation_gaits(name)]
 
 
-def report_error(label: str, name: str, fast: list, ref: list) -> float:
-    """Print per-gait distances; return max_i |d_i - d_ref,i| / |d_ref,i| in percent."""
+def _work(r: Run) -> str:
+    p = r.per_s
+    return (
+        f"{r.rtf:5.2f}x ({p['steps']:.0f} steps, {p['newton_iterations']:.0f} Newton it., "
+        f"{p['jacobians']:.0f} Jacobians, {p['recoveries']:.1f} recoveries /s)"
+    )
+
+
+def report_robot(name: str, runs: dict[str, list[Run]], ref: list[np.ndarray]) -> float:
+    """Per-gait lines; returns the max distance error of the defaults (percent)."""
     errs = []
-    for g, a, b in zip(validation_gaits(name), fast, ref, strict=True):
-        e = 100 * np.linalg.norm(a - b) / np.linalg.norm(b)
+    for g, new, old, b in zip(
+        validation_gaits(name), runs["default"], runs["v0_2"], ref, strict=True
+    ):
+        e = 100 * np.linalg.norm(new.displacement - b) / np.linalg.norm(b)
         errs.append(e)
         print(
-            f"# {name} {label} {g.name}: {np.linalg.norm(a):.4f} m vs reference "
-            f"{np.linalg.norm(b):.4f} m, error {e:.1f} %"
+            f"# {name} {g.name}: default {_work(new)}; 0.2.0 {_work(old)}; "
+            f"{np.linalg.norm(new.displacement):.4f} m vs reference {np.linalg.norm(b):.4f} m, "
+            f"error {e:.1f} %",
+            flush=True,
         )
     return max(errs)
 
 
-def rtf_ceiling(name: str, duration: float, repeats: int) -> float:
-    """Best-of-``repeats`` real-time factor of ``name`` at rest without contact or gravity.
+def shortfall(label: str, value: float, target: float, why: str) -> None:
+    """Print how far a figure is from its target (nothing if it is met)."""
+    if value < target:
+        print(
+            f"# MISSED {label}: {value:.2f} against {target:g}, short by "
+            f"{100 * (1 - value / target):.0f} %; {why}"
+        )
 
-    The default solver settings, set-points (zero) every 10 ms as in :func:`rtf`: what is left
-    is the cost of the bodies, joints and servos themselves and of the stepping loop.
+
+def rtf_ceiling(name: str, duration: float, repeats: int) -> float:
+    """Best CPU real-time factor of ``name`` at rest without contact or gravity.
+
+    The default solver settings, set-points (zero) every 10 ms as in :func:`interleaved`: what is
+    left is the cost of the bodies, joints and servos themselves and of the stepping loop.
     """
     settings = SimSettings(gravity=0.0, contact=ContactSettings(corners="none"))
     sim = build_robot(load_morphology(name), settings)
@@ -98,11 +150,11 @@ def rtf_ceiling(name: str, duration: float, repeats: int) -> float:
     best = 0.0
     for _ in range(repeats):
         sim.reset()
-        w0 = time.perf_counter()
+        c0 = time.process_time()
         for _ in range(n):
             sim.set_targets(zeros)
             sim.advance(0.01)
-        best = max(best, duration / (time.perf_counter() - w0))
+        best = max(best, duration / (time.process_time() - c0))
     return best
 
 
@@ -115,40 +167,133 @@ def machine_speed() -> float:
     return time.process_time() - t0
 
 
+def mujoco_equal_accuracy(duration: float, steps: tuple[float, ...], reference: float):
+    """MuJoCo twin: every gait at every step; the largest step within 5 % of the finest."""
+    morph = load_morphology("ybot")
+    gaits = validation_gaits("ybot")
+    rtfs: dict[float, float] = {}
+    disp: dict[float, list[np.ndarray]] = {}
+
+    def run(h: float) -> list[float]:
+        res = [run_mujoco_gait(morph, g, duration, timestep=h) for g in gaits]
+        rtfs[h] = float(np.mean([r for r, _ in res]))
+        disp[h] = [d[:2] for _, d in res]
+        return [float(np.mean([np.linalg.norm(d) for d in disp[h]]))]
+
+    choice = largest_accurate_step(run, steps, reference, TOLERANCE)
+    for h in sorted(choice.errors, reverse=True):
+        per_gait = [
+            100 * np.linalg.norm(a - b) / np.linalg.norm(b)
+            for a, b in zip(disp[h], disp[reference], strict=True)
+        ]
+        crawl = 1e3 * np.mean([np.linalg.norm(d) for d in disp[h]])
+        print(
+            f"# mujoco ybot {1e3 * h:.4g} ms: {rtfs[h]:.2f}x, mean crawl {crawl:.1f} mm, "
+            f"error of the mean {100 * choice.errors[h]:.1f} % against "
+            f"{1e3 * reference:.4g} ms; per gait " + ", ".join(f"{e:.1f}" for e in per_gait) + " %",
+            flush=True,
+        )
+    print(
+        f"# mujoco ybot reference {1e3 * reference:.4g} ms: {rtfs[reference]:.2f}x, mean crawl "
+        f"{1e3 * choice.reference[0]:.1f} mm"
+    )
+    return choice, rtfs
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
     dur = 3.0 if args.quick else 10.0
-    rep = 1 if args.quick else 3
+    rep = 1 if args.quick else 2
     print(
         f"# machine: 10M-iteration Python loop took {machine_speed():.2f} s of CPU "
-        "(typically 0.5-1 s on an unloaded core; a larger value means a slow or contended core)",
+        "(typically 0.5-1 s on an unloaded core); load average "
+        + " ".join(f"{x:.2f}" for x in os.getloadavg()),
         flush=True,
     )
-    default = SimSettings()
-    rtfs = {}
-    for name in ("minibot", "ybot", "lizard"):
-        rtfs[name] = rtf(name, default, dur, rep)
-        print(f"BENCH {name}_rtf {rtfs[name]:.2f}", flush=True)
-    mj = max(
-        run_mujoco_gait(load_morphology("ybot"), validation_gaits("ybot")[0], dur)[0]
-        for _ in range(rep)
-    )
-    print(f"BENCH mujoco_ybot_rtf {mj:.2f}")
-    print(f"BENCH ybot_rtf_ratio_to_mujoco {rtfs['ybot'] / mj:.3f}", flush=True)
-    # stiff small-step reference of the same body (validated default contact)
-    names = ("ybot",) if args.quick else ("ybot", "minibot", "lizard")
-    ref = {name: displacements(name, SimSettings.reference(), dur) for name in names}
-    for name in names:
-        err = report_error("default", name, displacements(name, default, dur), ref[name])
+    presets = {"default": SimSettings(), "v0_2": SimSettings.v0_2()}
+    runs, refs, means = {}, {}, {}
+    for name in ROBOTS:
+        runs[name] = interleaved(name, presets, dur, rep)
+        refs[name] = displacements(name, SimSettings.reference(), dur)
+        err = report_robot(name, runs[name], refs[name])
+        new = [r.rtf for r in runs[name]["default"]]
+        old = [r.rtf for r in runs[name]["v0_2"]]
+        means[name] = float(np.mean(new))
+        speedup = float(np.mean(np.array(new) / np.array(old)))
+        print(f"BENCH {name}_rtf {means[name]:.2f}")
+        print(f"BENCH {name}_speedup_vs_v0_2 {speedup:.2f}")
         print(f"BENCH {name}_distance_error_vs_reference_pct {err:.2f}", flush=True)
-    # the softer "sweep" preset, against the validated reference (what optimisation winners face)
-    for name in ("minibot", "ybot", "lizard"):
+        per_s = np.mean(
+            [
+                [r.per_s[k] for k in ("steps", "newton_iterations", "jacobians")]
+                for r in runs[name]["default"]
+            ],
+            axis=0,
+        )
+        why = (
+            f"mean per simulated second {per_s[0]:.0f} steps, {per_s[1]:.0f} Newton "
+            f"iterations, {per_s[2]:.0f} Jacobians (per gait above)"
+        )
+        shortfall(f"{name}_speedup_vs_v0_2", speedup, TARGET_SPEEDUP[name], why)
+        shortfall(f"{name}_rtf (target on one quiet core)", means[name], TARGET_RTF[name], why)
+    mj = [run_mujoco_gait(load_morphology("ybot"), g, dur)[0] for g in validation_gaits("ybot")]
+    print(f"BENCH mujoco_ybot_rtf {np.mean(mj):.2f}")
+    print(f"BENCH ybot_rtf_ratio_to_mujoco {means['ybot'] / np.mean(mj):.3f}", flush=True)
+
+    # equal accuracy: each engine against its own converged answer
+    print("# mujoco twin differs from the Exudyn model: " + "; ".join(DIFFERENCES))
+    steps = MUJOCO_STEPS if not args.quick else MUJOCO_STEPS[1:4]
+    choice, mj_rtfs = mujoco_equal_accuracy(dur, steps[:-1], steps[-1])
+    if choice.step is None:
+        h_mj = min(choice.errors)
+        print(
+            f"# MISSED mujoco: no step within {100 * TOLERANCE:.0f} % of its finest step; "
+            f"using the finest candidate {1e3 * h_mj:.4g} ms "
+            f"({100 * choice.errors[h_mj]:.1f} %)"
+        )
+    else:
+        h_mj = choice.step
+    print(f"# mujoco ybot equal-accuracy step {1e3 * h_mj:.4g} ms")
+    print(f"BENCH mujoco_ybot_rtf_equal_accuracy {mj_rtfs[h_mj]:.2f}", flush=True)
+    ref_zoh = displacements("ybot", SimSettings.reference(feed="zero_hold"), dur)
+
+    def mean_crawl(disps: list[np.ndarray]) -> list[float]:
+        return [float(np.mean([np.linalg.norm(d) for d in disps]))]
+
+    own_ref = {"default": refs["ybot"], "v0_2": ref_zoh}
+    cands = {
+        k: (
+            float(np.mean([r.rtf for r in runs["ybot"][k]])),
+            mean_crawl([r.displacement for r in runs["ybot"][k]]),
+            mean_crawl(own_ref[k]),
+        )
+        for k in presets
+    }
+    best, errors = fastest_accurate(cands, TOLERANCE)
+    for k in cands:
+        print(
+            f"# exudyn ybot {k}: {cands[k][0]:.2f}x, mean crawl error against its own stiff "
+            f"reference {100 * errors[k]:.1f} %"
+        )
+    ex = cands[best][0] if best is not None else cands["default"][0]
+    ratio = ex / mj_rtfs[h_mj]
+    print(f"BENCH ybot_rtf_ratio_to_mujoco_equal_accuracy {ratio:.3f}", flush=True)
+    shortfall(
+        "ybot_rtf_ratio_to_mujoco_equal_accuracy",
+        ratio,
+        TARGET_RATIO_EQUAL_ACCURACY,
+        f"Exudyn {ex:.2f}x ({best}) against MuJoCo {mj_rtfs[h_mj]:.2f}x at {1e3 * h_mj:.4g} ms",
+    )
+
+    for name in ROBOTS:
         print(f"BENCH {name}_rtf_ceiling_no_contact {rtf_ceiling(name, dur, rep):.2f}", flush=True)
     sweep = SimSettings(contact="sweep")
-    print(f"BENCH ybot_sweep_rtf {rtf('ybot', sweep, dur, rep):.2f}")
-    err = report_error("sweep", "ybot", displacements("ybot", sweep, dur), ref["ybot"])
+    sim = build_robot(load_morphology("ybot"), sweep)
+    r = _run(sim, validation_gaits("ybot")[0], dur)
+    print(f"BENCH ybot_sweep_rtf {r.rtf:.2f}")
+    err = 100 * np.linalg.norm(r.displacement - refs["ybot"][0]) / np.linalg.norm(refs["ybot"][0])
     print(f"BENCH ybot_sweep_distance_error_vs_reference_pct {err:.2f}")
 
 

@@ -1,7 +1,9 @@
 """Exudyn multibody models of Y1 and YaMoR modular robots described as data."""
 
 import multibody._exudyn  # noqa: F401  (first: Exudyn's fast build)
+from multibody._accuracy import StepChoice, fastest_accurate, largest_accurate_step, relative_error
 from multibody._contact import CONTACT_MODELS
+from multibody._feed import FEED_KINDS
 from multibody._gaits import (
     GAITS,
     GaitResult,
@@ -26,7 +28,13 @@ from multibody._parts import FUTABA_S3003, YAMOR_SERVO, PartType, ServoSpec, y1_
 from multibody._registry import Registry
 from multibody._render import Recording, RenderSettings, render_clip, save_animation
 from multibody._sensors import PotentiometerModel, Sensors
-from multibody._settings import CONTACT_PRESETS, ContactSettings, SimSettings, SolverSettings
+from multibody._settings import (
+    CONTACT_PRESETS,
+    ContactSettings,
+    FeedSettings,
+    SimSettings,
+    SolverSettings,
+)
 from multibody._sim import RobotSim, build_robot
 from multibody.errors import MorphologyError, MultibodyError, SettingsError, SimulationDiverged
 
@@ -40,6 +48,8 @@ __all__ = [
     "Connection",
     "ContactSettings",
     "CrawlTrace",
+    "FEED_KINDS",
+    "FeedSettings",
     "FUTABA_S3003",
     "GaitResult",
     "IcfResult",
@@ -59,17 +69,21 @@ __all__ = [
     "SimulationDiverged",
     "SineGait",
     "SolverSettings",
+    "StepChoice",
     "TRACE_COLUMNS",
     "YAMOR_SERVO",
     "build_robot",
     "builtin_morphologies",
     "demo_gait",
+    "fastest_accurate",
     "icf_experiment",
+    "largest_accurate_step",
     "load_gait_set",
     "load_morphology",
     "monitored_crawl",
     "parse_gait_set",
     "parse_morphology",
+    "relative_error",
     "render_clip",
     "run_gait",
     "save_animation",

@@ -22,6 +22,7 @@ from multibody._exudyn import (
     eii,
     exu,
 )
+from multibody._feed import SetpointFeed
 from multibody._morphology import Morphology, Segment
 from multibody._parts import Block, ServoSpec
 from multibody._settings import SimSettings
@@ -48,6 +49,7 @@ class BuiltSystem:
     marker_body: int
     marker_local: np.ndarray
     z_shift: float
+    feed: SetpointFeed
     symbolic: list = field(default_factory=list)
     # (body index, block vertices in the body frame, prism sides (0: box), RGB colour)
     body_blocks: list[tuple[int, np.ndarray, int, tuple[float, float, float]]] = field(
@@ -78,18 +80,19 @@ def _compose_inertia(items: list[tuple[float, np.ndarray, np.ndarray]]) -> Rigid
     return RigidBodyInertia(mass=mass, inertiaTensor=j, com=com, inertiaTensorAtCOM=True)
 
 
-def _servo_function(servo: ServoSpec):
+def _servo_function(servo: ServoSpec, feed: SetpointFeed, i: int):
     """Servo torque law for the torsional spring-damper's symbolic user function.
 
     A DC motor driven by a saturated PD command: ``v = clip(-(k e_db + d w) / tau, -1, 1)``,
     ``T = clip(tau (v - w / w_nl), -tau, tau)``; back-EMF makes ``w_nl`` the top speed and the
-    current limit bounds the torque by the stall torque ``tau``.
+    current limit bounds the torque by the stall torque ``tau``. The set-point is servo ``i``'s
+    commanded angle from ``feed`` (the spring's ``offset`` parameter is not used).
     """
     tau, wnl, db = servo.max_torque, servo.no_load_speed, servo.dead_band
     inv_tau = 1.0 / tau if tau > 0 else 0.0
 
     def spring_torque(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
-        e = rotation - offset
+        e = rotation - feed.expression(i, t)
         # dead band: e_db = sign(e) max(|e| - db, 0)
         e_db = esym.sign(e) * esym.max(esym.abs(e) - db, 0.0)
         # normalised PD command v in [-1, 1]
@@ -148,7 +151,9 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
             contact_body.append(ci)
 
     springs, servos, symbolic = [], [], []
-    for m in morph.module_names:
+    specs = [morph.part(m).part_type.servo for m in morph.module_names]
+    feed = SetpointFeed(settings.feed_settings, [s.q_min for s in specs], [s.q_max for s in specs])
+    for i, m in enumerate(morph.module_names):
         pt = morph.part(m).part_type
         ta = poses[(m, "a")]
         origin = ta[:3, :3] @ np.asarray(pt.hinge_origin) + ta[:3, 3]
@@ -168,7 +173,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         servo = pt.servo
         uf = CreateSymbolicUserFunction(
             mbs,
-            _servo_function(servo),
+            _servo_function(servo, feed, i),
             "springTorqueUserFunction",
             itemTypeName="ObjectConnectorTorsionalSpringDamper",
         )
@@ -217,6 +222,7 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
         mb,
         marker_local,
         z_shift,
+        feed,
         symbolic,
         body_blocks,
     )

@@ -6,9 +6,10 @@ import math
 from dataclasses import dataclass, field, replace
 
 from multibody._contact import CONTACT_MODELS, CONTACT_PRESETS, ContactSettings
+from multibody._feed import DEFAULT_FEED, FEED_KINDS, FeedSettings
 from multibody.errors import SettingsError
 
-__all__ = ["CONTACT_PRESETS", "ContactSettings", "SimSettings", "SolverSettings"]
+__all__ = ["CONTACT_PRESETS", "ContactSettings", "FeedSettings", "SimSettings", "SolverSettings"]
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,10 @@ class SolverSettings:
         Modified-Newton contractivity limit before a Jacobian update.
     max_modified_iterations : int
         Modified-Newton iterations before the Jacobian is updated.
+    max_iterations : int
+        Newton iterations of one step before the step is rejected and halved (Exudyn's
+        ``newton.maxIterations``; its default 25 made a failing step rebuild the Jacobian at
+        almost every iteration before giving up, 0.2.0's setting).
     adaptive_step : bool
         Adaptive step reduction on Newton failure (must stay on with contact).
     use_recommended_step : bool
@@ -59,6 +64,7 @@ class SolverSettings:
     modified_newton: bool = True
     contractivity: float = 0.4
     max_modified_iterations: int = 20
+    max_iterations: int = 4
     adaptive_step: bool = True
     use_recommended_step: bool = True
     min_step: float = 1.0e-7
@@ -87,6 +93,11 @@ class SimSettings:
         A body spinning faster than this is reported as diverged, rad/s.
     fixed_parts : tuple of str
         Parts whose segment ``a`` is clamped to the ground (test rigs, pendulum checks).
+    feed : str or FeedSettings
+        How set-points reach the servos between :meth:`RobotSim.set_targets` calls: a kind of
+        ``FEED_KINDS`` (``"interpolate"``, the default: ramped over one set-point period;
+        ``"zero_hold"``, version 0.2; ``"extrapolate"``; ``"filter"``) with default
+        parameters, or settings.
     """
 
     cof: float = 0.8
@@ -96,8 +107,19 @@ class SimSettings:
     max_speed: float = 20.0
     max_angular_speed: float = 500.0
     fixed_parts: tuple[str, ...] = ()
+    feed: str | FeedSettings = DEFAULT_FEED
 
     def __post_init__(self) -> None:
+        if isinstance(self.feed, str) and self.feed not in FEED_KINDS:
+            raise SettingsError(
+                f"SimSettings.feed: unknown feed {self.feed!r}; use one of {FEED_KINDS} "
+                "or a FeedSettings"
+            )
+        self.feed_settings.check()
+        if not self.solver.max_iterations >= 1:
+            raise SettingsError(
+                f"SolverSettings.max_iterations must be >= 1, got {self.solver.max_iterations}"
+            )
         if not (math.isfinite(self.cof) and self.cof >= 0.0):
             raise SettingsError(f"SimSettings.cof must be a finite number >= 0, got {self.cof}")
         if isinstance(self.contact, str) and self.contact not in CONTACT_MODELS:
@@ -112,6 +134,11 @@ class SimSettings:
             )
 
     @property
+    def feed_settings(self) -> FeedSettings:
+        """The resolved :class:`FeedSettings`."""
+        return self.feed if isinstance(self.feed, FeedSettings) else FeedSettings(kind=self.feed)
+
+    @property
     def contact_settings(self) -> ContactSettings:
         """The resolved :class:`ContactSettings`."""
         if isinstance(self.contact, ContactSettings):
@@ -119,14 +146,31 @@ class SimSettings:
         return CONTACT_MODELS.make(self.contact)
 
     @classmethod
-    def reference(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:
-        """Stiff-solver, small-step reference of the same physics (same contact model).
+    def reference(
+        cls,
+        cof: float = 0.8,
+        contact: str | ContactSettings = "default",
+        feed: str | FeedSettings = DEFAULT_FEED,
+    ) -> SimSettings:
+        """Stiff-solver, small-step reference of the same physics (same contact and feed).
 
         Step 0.5 ms, spectral radius 0.9, Newton relative tolerance 1e-4 (tighter tolerances
         made Newton fail at contact/servo kinks; 0.25 ms agrees with 0.5 ms within ~1 %).
         """
-        solver = SolverSettings(step_size=5.0e-4, spectral_radius=0.9, relative_tolerance=1e-4)
-        return cls(cof=cof, contact=contact, solver=solver)
+        solver = SolverSettings(
+            step_size=5.0e-4, spectral_radius=0.9, relative_tolerance=1e-4, max_iterations=25
+        )
+        return cls(cof=cof, contact=contact, solver=solver, feed=feed)
+
+    @classmethod
+    def v0_2(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:
+        """The defaults of version 0.2.0: zero-order-hold set-points, 25 Newton iterations.
+
+        Kept as a named preset for comparisons (``benchmarks/bench_multibody.py``).
+        """
+        return cls(
+            cof=cof, contact=contact, solver=SolverSettings(max_iterations=25), feed="zero_hold"
+        )
 
     def with_(self, **changes: object) -> SimSettings:
         """Copy with some fields changed."""

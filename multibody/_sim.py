@@ -142,7 +142,8 @@ class RobotSim:
         coords = self._coordinates_for(q)
         if height:
             coords[self._z_idx] += float(height)
-        self.set_targets(q)
+        self._targets = q
+        self._sys.feed.reset(q)
         # the assembled contact and constraint state, not what a recovery last left in the
         # Initial configuration (that made a reset after a recovery differ from a fresh run)
         self._integ.start((coords, np.zeros_like(coords), self._data_initial, self._ae_initial))
@@ -183,11 +184,14 @@ class RobotSim:
         return arr
 
     def set_targets(self, q_ref: np.ndarray) -> None:
-        """Servo set-points, rad, shape (n_joints,), clipped to each servo's range."""
+        """Servo set-points, rad, shape (n_joints,), clipped to each servo's range.
+
+        The servos see them through the feed of :attr:`SimSettings.feed` (default: ramped
+        from the present command to ``q_ref`` over one set-point period; always clipped to the
+        servo range).
+        """
         q = np.clip(self._check_q(q_ref, "q_ref"), self._q_lo, self._q_hi)
-        mbs = self._sys.mbs
-        for sp, v in zip(self._sys.springs, q, strict=True):
-            mbs.SetObjectParameter(sp, "offset", float(v))
+        self._sys.feed.set(q, self.time)
         self._targets = q
 
     def advance(self, dt: float) -> None:
@@ -221,6 +225,10 @@ class RobotSim:
     def joint_positions(self) -> np.ndarray:
         """Hinge angles, rad."""
         return self._read.joint_positions()
+
+    def commanded_angles(self) -> np.ndarray:
+        """Set-points as the servo law sees them now (after the feed, clipped), rad."""
+        return self._sys.feed.commanded(self.time)
 
     def joint_torques(self) -> np.ndarray:
         """Torques the servos exert on their hinges, N m."""

@@ -31,6 +31,7 @@ def simulation_settings(sv: SolverSettings) -> exu.SimulationSettings:
     ti.newton.useModifiedNewton = sv.modified_newton
     ti.newton.modifiedNewtonContractivity = sv.contractivity
     ti.newton.maxModifiedNewtonIterations = sv.max_modified_iterations
+    ti.newton.maxIterations = sv.max_iterations
     ti.adaptiveStep = sv.adaptive_step
     ti.minimumStepSize = sv.min_step
     ti.discontinuous.useRecommendedStepSize = sv.use_recommended_step

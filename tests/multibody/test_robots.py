@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from multibody import (
+    FEED_KINDS,
     ContactSettings,
     SimSettings,
     SineGait,
@@ -47,23 +48,45 @@ def test_minibot_direction_follows_sign_of_phase_difference():
     assert fwd.upright and back.upright
 
 
-@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
-def test_default_settings_match_stiff_reference(name):
-    """Crawl distance at the default settings within 10 % of a 0.5 ms, tight-tolerance run.
-
-    Short (3 s) gaits keep the test in budget; the benchmark repeats this with longer gaits.
-    """
+def _match_stiff_reference(name: str, settings: SimSettings, duration: float, tol: float):
+    """Every validation gait's xy crawl within ``tol`` of the stiff reference of the same feed."""
     morph = load_morphology(name)
-    fast = build_robot(morph, SimSettings())
-    ref = build_robot(morph, SimSettings.reference())
+    fast = build_robot(morph, settings)
+    ref = build_robot(morph, SimSettings.reference(feed=settings.feed))
     gaits = validation_gaits(name)
     assert len(gaits) >= 4
     for g in gaits:
-        a = run_gait(fast, g, 3.0)
-        b = run_gait(ref, g, 3.0)
+        a = run_gait(fast, g, duration)
+        b = run_gait(ref, g, duration)
         assert b.distance > 0.003, f"{name} {g.name}: reference barely moves"
         err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
-        assert err < 0.10, f"{name} {g.name}: {100 * err:.1f} % off the reference"
+        assert err < tol, f"{name} {g.name} ({settings.feed}): {100 * err:.1f} % off the reference"
+
+
+@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
+def test_default_settings_match_stiff_reference(name):
+    """Crawl distance at the default settings within 5 % of a 0.5 ms, tight-tolerance run.
+
+    Short (3 s) gaits keep the test in budget; the slow test and the benchmark use 10 s.
+    """
+    _match_stiff_reference(name, SimSettings(), 3.0, 0.05)
+
+
+@pytest.mark.parametrize("feed", [f for f in FEED_KINDS if f != SimSettings().feed])
+def test_every_feed_matches_its_stiff_reference_short(feed):
+    """The other feeds on the cheapest robot (the full set is the slow test below)."""
+    _match_stiff_reference("minibot", SimSettings(feed=feed), 3.0, 0.05)
+
+
+@pytest.mark.slow  # ~10 min on 2 cores
+@pytest.mark.parametrize("feed", FEED_KINDS)
+@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
+def test_every_feed_matches_its_stiff_reference_10_s(name, feed):
+    _match_stiff_reference(name, SimSettings(feed=feed), 10.0, 0.05)
+
+
+def test_the_0_2_defaults_match_the_stiff_reference_of_their_feed_short():
+    _match_stiff_reference("minibot", SimSettings.v0_2(), 3.0, 0.05)
 
 
 def _bottom_vs_every_corner(name: str, corners: str) -> list[tuple[np.ndarray, np.ndarray]]:
