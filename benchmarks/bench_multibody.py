@@ -225,16 +225,17 @@ def main() -> None:
         print(f"BENCH {name}_rtf {means[name]:.2f}")
         print(f"BENCH {name}_speedup_vs_v0_2 {speedup:.2f}")
         print(f"BENCH {name}_distance_error_vs_reference_pct {err:.2f}", flush=True)
-        per_s = np.mean(
-            [
-                [r.per_s[k] for k in ("steps", "newton_iterations", "jacobians")]
-                for r in runs[name]["default"]
-            ],
-            axis=0,
+        keys = ("steps", "newton_iterations", "jacobians")
+        now, then = (
+            np.mean([[r.per_s[k] for k in keys] for r in runs[name][p]], axis=0)
+            for p in ("default", "v0_2")
         )
         why = (
-            f"mean per simulated second {per_s[0]:.0f} steps, {per_s[1]:.0f} Newton "
-            f"iterations, {per_s[2]:.0f} Jacobians (per gait above)"
+            "per simulated second (mean over the gaits, 0.2.0 -> default): steps "
+            f"{then[0]:.0f} -> {now[0]:.0f}, Newton iterations {then[1]:.0f} -> {now[1]:.0f}, "
+            f"Jacobians {then[2]:.0f} -> {now[2]:.0f}; the feed and max_iterations remove "
+            "Jacobians and rejected steps, the residual evaluations (one per Newton iteration, "
+            "all contacts) remain"
         )
         shortfall(f"{name}_speedup_vs_v0_2", speedup, TARGET_SPEEDUP[name], why)
         shortfall(f"{name}_rtf (target on one quiet core)", means[name], TARGET_RTF[name], why)

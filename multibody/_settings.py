@@ -64,7 +64,7 @@ class SolverSettings:
     modified_newton: bool = True
     contractivity: float = 0.4
     max_modified_iterations: int = 20
-    max_iterations: int = 4
+    max_iterations: int = 5
     adaptive_step: bool = True
     use_recommended_step: bool = True
     min_step: float = 1.0e-7

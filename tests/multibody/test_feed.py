@@ -126,7 +126,7 @@ def test_the_0_2_preset_is_zero_hold_with_25_newton_iterations():
     st = SimSettings.v0_2()
     assert st.feed_settings.kind == "zero_hold" and st.solver.max_iterations == 25
     assert SimSettings().feed_settings.kind == "interpolate"
-    assert SimSettings().solver.max_iterations == 4
+    assert SimSettings().solver.max_iterations == 5
     sim = build_robot(load_morphology("minibot"), st)
     sim.set_targets([0.3, -0.2])
     sim.advance(0.01)
