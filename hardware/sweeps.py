@@ -4,13 +4,13 @@ The board must report raw readings (a real board in its calibration mode, or
 ``BoardConfig(report="counts")`` for the simulated one). Each sweep commands every angle of the
 plan in increasing then decreasing order (thesis 5.1.1: up and down sweeps), waits
 ``settle_s`` for the servo to get there and requests the positions. The result is an
-:class:`identification.SweepData` (one row per servo and commanded angle), ready for
-:func:`identification.write_sweeps_csv` and :func:`identification.fit_calibration`.
+:class:`identification.io.SweepData` (one row per servo and commanded angle), ready for
+:func:`identification.io.write_sweeps_csv` and :func:`identification.calibration.fit_calibration`.
 
 Command line::
 
     python -m hardware.sweeps PORT --addresses 0,1,2 -o sweeps.csv [--step 5] [--sweeps 2]
-        [--settle 0.3] [--timeout 1.0]
+        [--settle 300ms] [--timeout 1s]
 
 then ``python -m identification.calibrate sweeps.csv -o calibration.json``.
 """
@@ -22,14 +22,25 @@ import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from hardware._board_config import parse_addresses
+from hardware.board.config import parse_addresses
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, HardwareError
 from hardware.protocol import elapsed_us
-from identification import IdentificationError, SweepData, write_sweeps_csv
+from identification import IdentificationError
+from identification.io import SweepData, write_sweeps_csv
+from loco_io import (
+    LocoIOError,
+    accept_negative_values,
+    check_output_file,
+    clean_stale_temporaries,
+    duration_argument,
+    integer_argument,
+    number_argument,
+)
 
 
 @dataclass(frozen=True)
@@ -87,7 +98,7 @@ def record_sweeps(client: BoardClient, addresses: Sequence[int], plan: SweepPlan
 
     Returns
     -------
-    identification.SweepData
+    identification.io.SweepData
         Rows grouped by servo (``str(address)``), in time order; ``time_s`` from the board
         clock (read time of each potentiometer, unwrapped, 0 at the first reading).
 
@@ -127,18 +138,37 @@ def _unwrapped_seconds(times_us: Sequence[int], origin_us: int) -> np.ndarray:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the sweep recorder."""
-    parser = argparse.ArgumentParser(
-        prog="python -m hardware.sweeps", description=__doc__.splitlines()[0]
+    parser = accept_negative_values(
+        argparse.ArgumentParser(
+            prog="python -m hardware.sweeps", description=__doc__.splitlines()[0]
+        )
     )
     parser.add_argument("port", help="serial device or pyserial URL of the board")
     parser.add_argument("--addresses", required=True, help="comma-separated servo addresses")
     parser.add_argument("-o", "--output", default="sweeps.csv", help="sweeps CSV to write")
-    parser.add_argument("--step", type=float, default=5.0, help="angle step (deg)")
-    parser.add_argument("--min-angle", type=float, default=0.0, help="first angle (deg)")
-    parser.add_argument("--max-angle", type=float, default=180.0, help="last angle (deg)")
-    parser.add_argument("--sweeps", type=int, default=2, help="up+down pairs")
-    parser.add_argument("--settle", type=float, default=0.3, help="wait per angle (s)")
-    parser.add_argument("--timeout", type=float, default=1.0, help="reply timeout (s)")
+    parser.add_argument(
+        "--step", type=number_argument(0.0, exclusive_minimum=True), default=5.0,
+        help="angle step (deg)",
+    )
+    parser.add_argument(
+        "--min-angle", type=number_argument(), default=0.0, help="first angle (deg)"
+    )
+    parser.add_argument(
+        "--max-angle", type=number_argument(), default=180.0, help="last angle (deg)"
+    )
+    parser.add_argument("--sweeps", type=integer_argument(1), default=2, help="up+down pairs")
+    parser.add_argument(
+        "--settle",
+        type=duration_argument(),
+        default=0.3,
+        help="wait per angle, e.g. 300ms (default 300ms)",
+    )
+    parser.add_argument(
+        "--timeout",
+        type=duration_argument(),
+        default=1.0,
+        help="reply timeout, e.g. 1s (default 1s)",
+    )
     return parser
 
 
@@ -146,6 +176,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (2 on bad input or a failed link)."""
     args = build_parser().parse_args(argv)
     try:
+        check_output_file(args.output, "-o/--output")
+        clean_stale_temporaries(Path(args.output).parent)
         addresses = list(parse_addresses(args.addresses))
         plan = SweepPlan.uniform(
             args.step, args.min_angle, args.max_angle, sweeps=args.sweeps, settle_s=args.settle
@@ -153,7 +185,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         with BoardClient(args.port, timeout_s=args.timeout) as client:
             data = record_sweeps(client, addresses, plan)
         path = write_sweeps_csv(data, args.output)
-    except (HardwareError, IdentificationError) as exc:
+    except (HardwareError, IdentificationError, LocoIOError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print(f"wrote {path} ({len(data)} readings of servos {data.servos})")
