@@ -24,7 +24,7 @@ from multibody import Morphology, SineGait
 #: What the twin does not share with the Exudyn model (printed by the benchmark).
 DIFFERENCES = (
     "no servo dead band (0.5 deg in Exudyn)",
-    "set-points held over each 10 ms interval (Exudyn default: extrapolated first-order hold)",
+    "set-points held over each 10 ms interval (Exudyn default: ramped over the interval)",
     "MuJoCo soft box-plane contact (Exudyn: Hunt-Crossley spheres on the bottom corners)",
 )
 
