@@ -81,17 +81,23 @@ def test_every_feed_matches_its_stiff_reference_short(feed):
     _match_stiff_reference("minibot", SimSettings(feed=feed), 2.0, 0.05)
 
 
-@pytest.mark.slow  # ~10 min on 2 cores
+#: Run length of the slow per-feed test: where each robot's crawl is long enough to measure and
+#: not yet dominated by its sensitivity (docs/notes/multibody-feed.md).
+SLOW_FEED_DURATION = {"minibot": 10.0, "ybot": 10.0, "lizard": 5.0}
+
+
+@pytest.mark.slow  # ~15 min on 2 cores
 @pytest.mark.parametrize("feed", FEED_KINDS)
 @pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
 def test_every_feed_matches_its_stiff_reference(name, feed):
-    """Every feed on every robot, 5 s as the default test.
+    """Every feed on every robot, four gaits.
 
-    Over 10 s (benchmark, ``docs/notes/multibody-feed.md``) the smooth feeds stay within 1.9 %
-    (Minibot) and 2.9 % (Y-bot); the Lizard's wave gaits reach 5.3-6.5 % with every feed, the
-    0.2.0 defaults included (5.2 %): the Lizard's sensitivity at 2 ms, not a feed effect.
+    Minibot and Y-bot over 10 s: measured at most 1.9 % and 4.2 % (the extrapolating feed on the
+    Y-bot's reversed 1.05 wave, which at 5 s is 5 % off a 52 mm crawl). The Lizard over 5 s:
+    over 10 s its wave gaits end 4.9-6.1 % from their references with every feed, the 0.2.0
+    defaults included (5.2 %): its sensitivity over a long run, not a feed effect.
     """
-    _match_stiff_reference(name, SimSettings(feed=feed), 5.0, 0.05)
+    _match_stiff_reference(name, SimSettings(feed=feed), SLOW_FEED_DURATION[name], 0.05)
 
 
 def _bottom_vs_every_corner(name: str, corners: str) -> list[tuple[np.ndarray, np.ndarray]]:
