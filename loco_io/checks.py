@@ -11,7 +11,12 @@ from pathlib import Path
 
 from loco_io.errors import OutputPathError, ResourceLimitError
 
-__all__ = ["available_memory_bytes", "check_memory", "check_output_file"]
+__all__ = [
+    "available_memory_bytes",
+    "check_memory",
+    "check_output_file",
+    "check_output_folder",
+]
 
 
 def check_output_file(path: str | Path, what: str = "output") -> Path:
@@ -48,6 +53,28 @@ def check_output_file(path: str | Path, what: str = "output") -> Path:
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputPathError(f"{what}: cannot write into the folder {str(folder)!r}")
     return path
+
+
+def check_output_folder(folder: str | Path, what: str = "--out") -> Path:
+    """Check that ``folder`` can be created (or exists) and be written, before any work starts.
+
+    Raises
+    ------
+    OutputPathError
+        ``folder`` is an existing file, a path through a file, or its nearest existing parent
+        is not writable.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OutputPathError(f"{what} {str(folder)!r} is an existing file, not a folder")
+    probe = folder
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir():
+        raise OutputPathError(f"{what} {str(folder)!r}: {str(probe)!r} is a file, not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise OutputPathError(f"{what} {str(folder)!r}: cannot write into {str(probe)!r}")
+    return folder
 
 
 def available_memory_bytes() -> int | None:

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from loco_io import read_text
 from multibody._geometry import obb_overlap
 from multibody._morphology import Connection, Morphology, PartInstance
 from multibody._parts import make_part_type
@@ -78,10 +79,10 @@ def load_morphology(name_or_path: str | Path) -> Morphology:
     """
     p = Path(name_or_path)
     if p.suffix.lower() in {".toml", ".yaml", ".yml"} or p.exists():
-        if not p.is_file():
-            raise MorphologyError(f"morphology file {str(p)!r} does not exist")
         return _parse_text(
-            p.read_text(encoding="utf-8"), str(p), p.suffix.lower() in {".yaml", ".yml"}
+            read_text(p, "morphology file", MorphologyError),
+            str(p),
+            p.suffix.lower() in {".yaml", ".yml"},
         )
     name = str(name_or_path)
     if name not in MORPHOLOGIES:

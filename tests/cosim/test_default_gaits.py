@@ -17,12 +17,12 @@ def test_default_gaits_are_the_gait_files_cpg_tables():
     for name, g in DEFAULT_GAITS.items():
         n = len(multibody.load_morphology(name).module_names)
         assert default_gait(name, n) == g
-    # the evolved Y-bot gait, as it was shipped in cosim/gait.py
+    # the straight, mirror-symmetric Y-bot gait of examples/53_search_straight_ybot.py
     assert DEFAULT_GAITS["ybot"] == Gait(
-        frequency=1.5,
-        amplitude=(0.121, 0.777, 0.39, 0.75),
-        offset=(-0.225, 0.023, 0.272, 0.177),
-        phase=(0.0, -5.039, -0.524, -1.591),
+        frequency=2.0,
+        amplitude=(0.488, 0.488, 0.817, 0.313),
+        offset=(-0.213, -0.213, 0.5, -0.5),
+        phase=(0.0, 0.0, -1.316, -2.795),
     )
 
 
