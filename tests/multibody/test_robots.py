@@ -93,7 +93,7 @@ def test_every_feed_matches_its_stiff_reference(name, feed):
     """Every feed on every robot, four gaits.
 
     Minibot and Y-bot over 10 s: measured at most 1.9 % and 4.2 % (the extrapolating feed on the
-    Y-bot's reversed 1.05 wave, which at 5 s is 5 % off a 52 mm crawl). The Lizard over 5 s:
+    Y-bot's reversed 1.05 wave, which at 5 s is 5.9 % off a 52 mm crawl). The Lizard over 5 s:
     over 10 s its wave gaits end 4.9-6.1 % from their references with every feed, the 0.2.0
     defaults included (5.2 %): its sensitivity over a long run, not a feed effect.
     """
