@@ -47,7 +47,9 @@ def _trace(sim, T, dt=1e-3):
 
 
 def test_gravity_pendulum_small_angle_period():
-    servo = {"stiffness": 0.0, "damping": 0.0, "max_torque": 0.0, "dead_band": 0.0}
+    # a free hinge: servo parameters must be > 0, so one that exerts at most 1e-12 N m
+    # (gravity: ~1.4e-3 N m)
+    servo = {"stiffness": 1e-12, "damping": 0.0, "max_torque": 1e-12, "dead_band": 0.0}
     settings = SimSettings(fixed_parts=("m",), contact=ContactSettings(corners="none"))
     sim = build_robot(_one_module(servo), settings)
     hang = math.pi / 2  # +90 deg: segment b (along +x) rotated about +y points down
