@@ -5,7 +5,10 @@
 * :mod:`cosim.learning.online` -- online Powell / grid search while the robot keeps moving
   (paper 4.2, 5.2), the robot stepped by the master so links, delay and loss apply;
 * :mod:`cosim.learning.embodied` -- fitness of a gait through the serial board and camera
-  (thesis 5.3.2).
+  (thesis 5.3.2);
+* :mod:`cosim.learning.evaluation` -- the evaluation engine the drivers share: batches of
+  candidates evaluated serially, in local processes or on a Dask cluster, one record per
+  candidate (``docs/evaluation.md``); :class:`GaitEvaluator` lives there.
 
 The engine (:mod:`cosim`) never imports this package; drivers use the engine's public API.
 """

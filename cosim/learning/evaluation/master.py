@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..adapters import FunctionComponent, RobotPlant
-from ..links import LinkSettings
-from ..master import Master
-from ..metrics import Distance, Falls
-from ..ports import Port
-from .evolution import genome_to_sine_gait
+from ...adapters import FunctionComponent, RobotPlant
+from ...links import LinkSettings
+from ...master import Master
+from ...metrics import Distance, Falls
+from ...ports import Port
+from ..evolution import genome_to_sine_gait
 
 __all__ = ["GaitEvaluator"]
 
