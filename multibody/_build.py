@@ -80,19 +80,19 @@ def _compose_inertia(items: list[tuple[float, np.ndarray, np.ndarray]]) -> Rigid
     return RigidBodyInertia(mass=mass, inertiaTensor=j, com=com, inertiaTensorAtCOM=True)
 
 
-def _servo_function(servo: ServoSpec, feed: SetpointFeed, i: int):
+def _servo_function(servo: ServoSpec, feed: SetpointFeed | None = None, i: int = 0):
     """Servo torque law for the torsional spring-damper's symbolic user function.
 
     A DC motor driven by a saturated PD command: ``v = clip(-(k e_db + d w) / tau, -1, 1)``,
     ``T = clip(tau (v - w / w_nl), -tau, tau)``; back-EMF makes ``w_nl`` the top speed and the
     current limit bounds the torque by the stall torque ``tau``. The set-point is servo ``i``'s
-    commanded angle from ``feed`` (the spring's ``offset`` parameter is not used).
+    commanded angle from ``feed``; without a feed, the spring's ``offset`` parameter (held).
     """
     tau, wnl, db = servo.max_torque, servo.no_load_speed, servo.dead_band
     inv_tau = 1.0 / tau if tau > 0 else 0.0
 
     def spring_torque(mbs, t, itemNumber, rotation, angularVelocity, stiffness, damping, offset):
-        e = rotation - feed.expression(i, t)
+        e = rotation - (offset if feed is None else feed.expression(i, t))
         # dead band: e_db = sign(e) max(|e| - db, 0)
         e_db = esym.sign(e) * esym.max(esym.abs(e) - db, 0.0)
         # normalised PD command v in [-1, 1]
