@@ -108,7 +108,7 @@ def test_evolve_cli_runs_resumes_and_rejects_bad_input(tmp_path, capsys):
     from cosim.learning.evaluation.__main__ import main
 
     args = ["evolve", "--population", "4", "--elites", "1", "--generations", "1"]
-    args += ["--duration", "0.3", "--checkpoint", str(tmp_path / "ck.json")]
+    args += ["--duration", "0.3s", "--checkpoint", str(tmp_path / "ck.json")]
     assert main([*args, "--out", str(tmp_path / "s.json")]) == 0
     summary = json.loads((tmp_path / "s.json").read_text())
     assert summary["evaluations"] == 4 and len(summary["best_params"]) == 13
@@ -117,7 +117,9 @@ def test_evolve_cli_runs_resumes_and_rejects_bad_input(tmp_path, capsys):
     assert main(args) == 0  # resumed from the finished checkpoint: nothing evaluated again
     assert "4 evaluations" in capsys.readouterr().out
     for bad, msg in (
-        (["--duration", "-1"], "GaitSpec.duration"),
+        (["--duration", "-1s"], "cannot be negative"),
+        (["--duration", "1"], "accepted forms"),
+        (["--population", "0"], "expected an integer >= 2"),
         (["--morphology", "nosuch"], "unknown morphology"),
         (["--engine", "dask", "--workers", "0"], "--workers must be >= 1"),
     ):
