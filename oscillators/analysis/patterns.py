@@ -10,7 +10,10 @@ has a single pattern.
 :func:`locked_pattern` names the pattern of a run: its locked lags, whether every pair locked
 (circular SD under a bound), whether it is the wanted pattern (every lag within a tolerance of
 its desired value), and the winding number of every independent loop of the coupling pairs
-relative to the wanted pattern (all zero for the wanted one).
+relative to the wanted pattern (all zero for the wanted one). Delays and sparse messages
+deform the wanted pattern without leaving it (paper Fig. 9): a run whose loops all wind as the
+wanted pattern's and whose lags are within ``max_deformation`` of their desired values is
+reported as the wanted pattern, deformed, not as another pattern.
 """
 
 from __future__ import annotations
@@ -40,11 +43,14 @@ class LockedPattern:
     locked : bool
         Every pair's circular SD is below ``sd_tol``.
     wanted : bool
-        Locked and every ``|error|`` below ``tol``.
+        Locked, every loop's winding number 0 and every ``|error|`` below ``max_deformation``:
+        the wanted pattern, possibly deformed (by delays, sparse messages, a body).
+    within_tol : bool
+        Wanted and every ``|error|`` below ``tol`` (the paper's convergence criterion).
     winding : tuple of int
         Per independent loop of the pairs (see :func:`loop_basis`): the sum of the errors around
         it divided by ``2 pi`` (an integer for a locked run; 0 for the wanted pattern).
-    tol, sd_tol : float
+    tol, sd_tol, max_deformation : float
         The tolerances used (rad).
     """
 
@@ -52,17 +58,24 @@ class LockedPattern:
     error: np.ndarray
     locked: bool
     wanted: bool
+    within_tol: bool
     winding: tuple[int, ...]
     tol: float
     sd_tol: float
+    max_deformation: float
 
     def describe(self) -> str:
         """One line: the wanted pattern, another pattern, or no lock."""
         if not self.locked:
             return "not phase locked: the lags still drift (circular SD above the bound)"
-        if self.wanted:
+        worst = float(np.max(np.abs(self.error))) if self.error.size else 0.0
+        if self.within_tol:
             return "locked to the wanted phase pattern"
-        worst = float(np.max(np.abs(self.error)))
+        if self.wanted:
+            return (
+                f"locked to the wanted phase pattern, deformed: lags up to {worst:.3f} rad off "
+                f"(more than {self.tol:g} rad; delays and sparse messages deform the pattern)"
+            )
         loops = f", loop winding numbers {list(self.winding)}" if self.winding else ""
         return (
             f"WARNING: locked to another phase pattern than the wanted one (largest lag error "
@@ -75,11 +88,13 @@ class LockedPattern:
         return {
             "locked": self.locked,
             "wanted": self.wanted,
+            "within_tol": self.within_tol,
             "lags_rad": self.lags.tolist(),
             "error_rad": self.error.tolist(),
             "winding": list(self.winding),
             "tol_rad": self.tol,
             "sd_tol_rad": self.sd_tol,
+            "max_deformation_rad": self.max_deformation,
         }
 
 
@@ -148,6 +163,7 @@ def locked_pattern(
     desired: Sequence[float] | None = None,
     tol: float = 0.1,
     sd_tol: float = 0.05,
+    max_deformation: float = np.pi / 2,
 ) -> LockedPattern:
     """Classify the pattern of a :class:`~oscillators.analysis.PhaseLocking` result.
 
@@ -163,6 +179,9 @@ def locked_pattern(
         convergence measure.
     sd_tol
         Largest circular SD of a locked pair (rad).
+    max_deformation
+        Largest ``|lag - desired|`` of a deformed wanted pattern (rad); pi / 2 by default,
+        where the coupling's restoring term ``sin(error)`` is largest.
     """
     if desired is None:
         if lock.desired is None:
@@ -177,13 +196,17 @@ def locked_pattern(
         int(np.rint(sum(s * err[k] for k, s in loop) / (2 * np.pi)))
         for loop in loop_basis(lock.pairs)
     )
-    wanted = locked and bool(np.all(np.abs(err) < tol))
+    wanted = (
+        locked and all(w == 0 for w in winding) and bool(np.all(np.abs(err) < max_deformation))
+    )
     return LockedPattern(
         lags=np.asarray(lock.mean, dtype=float),
         error=np.asarray(err, dtype=float),
         locked=locked,
         wanted=wanted,
+        within_tol=wanted and bool(np.all(np.abs(err) < tol)),
         winding=winding,
         tol=float(tol),
         sd_tol=float(sd_tol),
+        max_deformation=float(max_deformation),
     )

@@ -65,3 +65,16 @@ def test_loop_basis_of_a_triangle_with_a_tail():
     lags = {0: 0.4, 1: 0.3, 2: 0.7, 3: 1.1}  # consistent: lag(0,2) = lag(0,1) + lag(1,2)
     total = sum(s * lags[k] for k, s in loops[0])
     assert abs(total) < 1e-12
+
+
+def test_a_deformed_wanted_pattern_is_not_another_pattern():
+    # a 50 ms delay bends the Y-bot's lags by ~0.3 rad: same loop windings, no warning
+    d = np.array([0.5, 0.7, -1.2])
+    p = locked_pattern(_lock(d + [0.28, -0.1, -0.18], pairs=[(0, 1), (1, 2), (0, 2)]), desired=d)
+    assert p.wanted and not p.within_tol and p.winding == (0,)
+    assert "deformed" in p.describe() and "WARNING" not in p.describe()
+
+
+def test_a_tree_locked_half_a_turn_away_is_another_pattern():
+    p = locked_pattern(_lock([0.5 + np.pi - 0.1], pairs=[(0, 1)]), desired=[0.5])
+    assert p.locked and not p.wanted and "WARNING" in p.describe()
