@@ -66,13 +66,16 @@ def test_shipped_files_are_the_registered_morphologies():
 def test_every_registered_gait_set_drives_its_robot(name):
     gs = GAITS.make(name)
     sim = build_robot(load_morphology(gs.morphology))
-    assert len(gs.validation) >= 4
+    # the validation robots carry four validation crawls; the others a [cpg] default only
+    assert len(gs.validation) >= 4 or (not gs.validation and gs.cpg is not None)
     for g in gs.validation:
         assert len(g.amplitude) == len(g.phase) == sim.n_joints, g.name
-    r = run_gait(sim, gs.validation[0], 0.3)
-    assert r.upright and np.isfinite(r.distance)
+    if gs.validation:
+        r = run_gait(sim, gs.validation[0], 0.3)
+        assert r.upright and np.isfinite(r.distance)
     if gs.cpg is not None:
-        assert len(gs.cpg["amplitude"]) == sim.n_joints
+        for key in ("amplitude", "offset", "phase"):
+            assert len(gs.cpg[key]) == sim.n_joints, key
 
 
 def test_validation_gaits_are_the_thesis_phases():
