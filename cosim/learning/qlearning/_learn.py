@@ -34,7 +34,12 @@ __all__ = [
     "thesis_settings",
 ]
 
-LEARNING_PERIODS = {"minibot": 20_000.0, "tripod": 50_000.0, "quadropod": 100_000.0, "ybot": 100_000.0}
+LEARNING_PERIODS = {
+    "minibot": 20_000.0,
+    "tripod": 50_000.0,
+    "quadropod": 100_000.0,
+    "ybot": 100_000.0,
+}
 """Simulated learning periods of the thesis (6.5.1-6.5.4), s."""
 
 EPISODE_COLUMNS = (
@@ -98,10 +103,11 @@ class LearningSettings:
         for k in ("eval_every", "checkpoint_every"):
             v = getattr(self, k)
             if int(v) != v or v < (1 if k == "checkpoint_every" else 0):
-                raise QLearningError(f"LearningSettings.{k} must be a whole number >= 0/1, got {v!r}")
+                raise QLearningError(f"LearningSettings.{k} must be a whole number, got {v!r}")
         for k in ("eval_duration", "final_eval_duration"):
-            if not getattr(self, k) > 0:
-                raise QLearningError(f"LearningSettings.{k} must be > 0 s, got {getattr(self, k)!r}")
+            v = getattr(self, k)
+            if not v > 0:
+                raise QLearningError(f"LearningSettings.{k} must be > 0 s, got {v!r}")
 
     def as_dict(self) -> dict:
         """JSON-ready copy."""
@@ -120,7 +126,7 @@ def thesis_settings(configuration: str, **overrides) -> LearningSettings:
     """
     task = overrides.pop("task", {})
     q = overrides.pop("q", {})
-    ts = task if isinstance(task, TaskSettings) else TaskSettings(configuration=configuration, **task)
+    ts = task if isinstance(task, TaskSettings) else TaskSettings(configuration, **task)
     qs = q if isinstance(q, QSettings) else QSettings(**q)
     period = LEARNING_PERIODS.get(configuration, 100_000.0)
     base = LearningSettings(task=ts, q=qs, learning_period=period)
@@ -376,9 +382,12 @@ class QLearningRun:
         if meta["entropy"] != str(ss.entropy) or tuple(meta["spawn_key"]) != tuple(ss.spawn_key):
             raise CheckpointError(f"checkpoint {path}: written by a run with another seed")
         if table.shape != self.table.shape:
-            raise CheckpointError(f"checkpoint {path}: Q-table shape {table.shape} != {self.table.shape}")
+            raise CheckpointError(
+                f"checkpoint {path}: Q-table shape {table.shape} != {self.table.shape}"
+            )
         self.table, self.visits = table.copy(), visits.copy()
-        self.episode, self.learn_time, self.steps = meta["episode"], meta["learn_time"], meta["steps"]
+        self.episode, self.learn_time = meta["episode"], meta["learn_time"]
+        self.steps = meta["steps"]
         self.rng.bit_generator.state = meta["rng"]
         self.episode_rows = [_row(r, EPISODE_COLUMNS) for r in episodes]
         self.eval_rows = [_row(r, EVAL_COLUMNS) for r in evals]

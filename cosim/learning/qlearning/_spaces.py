@@ -58,7 +58,7 @@ class DiscreteSpaces:
                 f"lower={self.lower!r}, upper={self.upper!r}"
             )
         if int(self.levels) != self.levels or self.levels < 2:
-            raise QLearningError(f"DiscreteSpaces.levels must be an integer >= 2, got {self.levels!r}")
+            raise QLearningError(f"DiscreteSpaces.levels must be an integer >= 2: {self.levels}")
         n = lo.size
         if self.levels**n * 3**n > 50_000_000:
             raise QLearningError(

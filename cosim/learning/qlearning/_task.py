@@ -17,8 +17,14 @@ import numpy as np
 
 from cosim.learning.qlearning._spaces import DiscreteSpaces
 from cosim.learning.qlearning.errors import QLearningError
-from multibody import Morphology, RobotSim, SimSettings, SimulationDiverged, build_robot
-from multibody import load_morphology
+from multibody import (
+    Morphology,
+    RobotSim,
+    SimSettings,
+    SimulationDiverged,
+    build_robot,
+    load_morphology,
+)
 
 __all__ = [
     "FLIP_REWARD",
@@ -88,9 +94,11 @@ class TaskSettings:
                 f"control_period ({self.control_period} s)"
             )
         if int(self.levels) != self.levels or self.levels < 2:
-            raise QLearningError(f"TaskSettings.levels must be an integer >= 2, got {self.levels!r}")
+            raise QLearningError(f"TaskSettings.levels must be an integer >= 2, got {self.levels}")
         if not math.isfinite(self.velocity_scale):
-            raise QLearningError(f"TaskSettings.velocity_scale must be finite, got {self.velocity_scale!r}")
+            raise QLearningError(
+                f"TaskSettings.velocity_scale must be finite, got {self.velocity_scale!r}"
+            )
 
     def as_dict(self) -> dict:
         """JSON-ready copy."""
@@ -266,4 +274,5 @@ class LocomotionTask:
         dt = sim.time - t0
         v, v_f = forward_velocity(p0, p1, h0, dt, self.forward_angle)
         flipped = not upright
-        return StepOutcome(step_reward(v_f, flipped, s.velocity_scale), v, v_f, dt, reached, flipped)
+        r = step_reward(v_f, flipped, s.velocity_scale)
+        return StepOutcome(r, v, v_f, dt, reached, flipped)

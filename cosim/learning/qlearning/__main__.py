@@ -1,0 +1,5 @@
+import sys
+
+from cosim.learning.qlearning._cli import main
+
+sys.exit(main())

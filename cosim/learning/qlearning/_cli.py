@@ -1,0 +1,89 @@
+"""Command line: ``python -m cosim.learning.qlearning {learn,reproduce,counts}``.
+
+Bad arguments give a one-line error and exit status 2 before any work starts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from cosim.learning.qlearning.errors import QLearningError
+
+__all__ = ["main", "reproduce_cli"]
+
+
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+    return v
+
+
+def _reproduce_args(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--out", type=Path, required=False)
+    ap.add_argument("--short", action="store_true", help="CI mode (seconds of learning)")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    ap.add_argument("--workers", type=int, default=2, help="Dask workers (0: serial)")
+    ap.add_argument("--budget", type=_positive, default=None, help="wall s per run and session")
+    ap.add_argument("--period", type=_positive, default=None, help="learning period, s")
+
+
+def reproduce_cli(run, description: str, argv: list[str] | None = None) -> None:
+    """Command line of the ``examples/7x_qlearning_*.py`` reproductions."""
+    ap = argparse.ArgumentParser(description=description)
+    _reproduce_args(ap)
+    a = ap.parse_args(argv)
+    out = a.out or Path("out") / run.__module__
+    s = run(out, short=a.short, seeds=tuple(a.seeds), workers=a.workers, budget_s=a.budget,
+            learning_period=a.period)
+    print(json.dumps({k: v for k, v in s.items() if k != "runs"}, indent=2, default=str))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``python -m cosim.learning.qlearning``."""
+    ap = argparse.ArgumentParser(prog="python -m cosim.learning.qlearning")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("counts", help="print state/action/pair counts")
+    c.add_argument("configurations", nargs="+")
+    le = sub.add_parser("learn", help="learn (or resume) one run in --out")
+    le.add_argument("configuration")
+    le.add_argument("--out", type=Path, required=True)
+    le.add_argument("--seed", type=int, default=0)
+    le.add_argument("--period", type=_positive, default=None, help="learning period, s")
+    le.add_argument("--episode", type=_positive, default=None, help="episode duration, s")
+    le.add_argument("--eval-every", type=int, default=None)
+    a = ap.parse_args(argv)
+    from cosim.learning.qlearning._learn import QLearningRun, thesis_settings
+    from cosim.learning.qlearning._task import LocomotionTask, TaskSettings
+
+    try:
+        if a.cmd == "counts":
+            for name in a.configurations:
+                sp = LocomotionTask(TaskSettings(configuration=name)).spaces
+                print(f"{name}: {sp.n_states} states, {sp.n_actions} actions, "
+                      f"{sp.n_pairs} state-action pairs")
+            return 0
+        st = thesis_settings(a.configuration)
+        if a.period is not None:
+            st = replace(st, learning_period=a.period)
+        if a.episode is not None:
+            st = replace(st, task=replace(st.task, episode_duration=a.episode))
+        if a.eval_every is not None:
+            st = replace(st, eval_every=a.eval_every)
+        run = QLearningRun(st, seed=a.seed, out_dir=a.out)
+    except QLearningError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    c = run.counts()
+    print(f"{a.configuration}: {c['states']} states, {c['actions']} actions, "
+          f"{c['state_action_pairs']} state-action pairs", flush=True)
+    run.run(progress=lambda r, row: print(f"episode {row[0]} t={row[1]:.2f}", flush=True))
+    run.write_outputs()
+    return 0
