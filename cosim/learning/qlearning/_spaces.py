@@ -11,7 +11,8 @@ levels: 361, 6859, 130321).
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -41,8 +42,6 @@ class DiscreteSpaces:
     lower: tuple[float, ...]
     upper: tuple[float, ...]
     levels: int = 7
-    _actions: np.ndarray = field(init=False, repr=False, compare=False)
-    _valid: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         lo = np.asarray(self.lower, dtype=float)
@@ -59,17 +58,21 @@ class DiscreteSpaces:
             )
         if int(self.levels) != self.levels or self.levels < 2:
             raise QLearningError(f"DiscreteSpaces.levels must be an integer >= 2: {self.levels}")
-        n = lo.size
+
+    @cached_property
+    def _actions(self) -> np.ndarray:
+        return np.array(list(itertools.product((-1, 0, 1), repeat=self.n_modules)), dtype=np.int8)
+
+    @cached_property
+    def _valid(self) -> np.ndarray:
+        n = self.n_modules
         if self.levels**n * 3**n > 50_000_000:
             raise QLearningError(
-                f"DiscreteSpaces: {self.levels}^{n} states x 3^{n} actions is too large a table"
+                f"DiscreteSpaces: a table of {self.levels}^{n} states x 3^{n} actions is too "
+                "large (thesis 6.5.4: infeasible for the six-module Lizard)"
             )
-        acts = np.array(list(itertools.product((-1, 0, 1), repeat=n)), dtype=np.int8)
-        object.__setattr__(self, "_actions", acts)
-        levels = self.all_states()
-        nxt = levels[:, None, :] + acts[None, :, :]
-        valid = np.all((nxt >= 0) & (nxt < self.levels), axis=2)
-        object.__setattr__(self, "_valid", valid)
+        nxt = self.all_states()[:, None, :] + self._actions[None, :, :]
+        return np.all((nxt >= 0) & (nxt < self.levels), axis=2)
 
     # ------------------------------------------------------------------ sizes
     @property
@@ -89,8 +92,11 @@ class DiscreteSpaces:
 
     @property
     def n_pairs(self) -> int:
-        """Valid state-action pairs (thesis: 361, 6859, 130321)."""
-        return int(self._valid.sum())
+        """Valid state-action pairs (thesis: 361, 6859, 130321), ``(3 levels - 2) ** n``.
+
+        Each module has 2 valid moves at either bound and 3 at the ``levels - 2`` inner levels.
+        """
+        return (3 * self.levels - 2) ** self.n_modules
 
     @property
     def step_size(self) -> np.ndarray:
@@ -139,7 +145,10 @@ class DiscreteSpaces:
     # ------------------------------------------------------------------ masks and positions
     def valid_mask(self, state: int) -> np.ndarray:
         """Boolean mask of the actions valid in ``state`` (none leaves a module's range)."""
-        return self._valid[int(state)]
+        if "_valid" in self.__dict__:
+            return self._valid[int(state)]
+        nxt = self.decode(state)[None, :] + self._actions
+        return np.all((nxt >= 0) & (nxt < self.levels), axis=1)
 
     def valid_table(self) -> np.ndarray:
         """Valid-action masks of all states, shape (n_states, n_actions) (read-only view)."""
