@@ -59,6 +59,7 @@ def main(argv: list[str] | None = None) -> int:
     le.add_argument("--period", type=_positive, default=None, help="learning period, s")
     le.add_argument("--episode", type=_positive, default=None, help="episode duration, s")
     le.add_argument("--eval-every", type=int, default=None)
+    le.add_argument("--eval-duration", type=_positive, default=None, help="greedy runs, s")
     a = ap.parse_args(argv)
     from cosim.learning.qlearning._learn import QLearningRun, thesis_settings
     from cosim.learning.qlearning._task import LocomotionTask, TaskSettings
@@ -77,6 +78,8 @@ def main(argv: list[str] | None = None) -> int:
             st = replace(st, task=replace(st.task, episode_duration=a.episode))
         if a.eval_every is not None:
             st = replace(st, eval_every=a.eval_every)
+        if a.eval_duration is not None:
+            st = replace(st, eval_duration=a.eval_duration)
         run = QLearningRun(st, seed=a.seed, out_dir=a.out)
     except QLearningError as exc:
         print(f"error: {exc}", file=sys.stderr)
