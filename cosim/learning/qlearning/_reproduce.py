@@ -75,6 +75,7 @@ def learn_one(
     s = run.write_outputs(out_dir)
     s.update(
         complete=run.done,
+        oscillation_names=list(names),
         this_session={
             "episodes": run.episode - start_episode,
             "simulated_s": run.learn_time - start_time,
@@ -172,7 +173,7 @@ def reproduce(
     seeds : tuple of int
         Independent runs.
     short : bool
-        CI mode: 30 s learning periods, 10 s evaluations, a tiny sine evolution.
+        CI mode: 20 s learning periods, 5 s final evaluation, a tiny sine evolution.
     workers : int
         Dask ``LocalCluster`` workers (processes); 0 runs serially here.
     budget_s : float, optional
@@ -185,7 +186,7 @@ def reproduce(
     st = thesis_settings(configuration)
     if short:
         st = replace(
-            st, learning_period=30.0, eval_every=2, eval_duration=5.0, final_eval_duration=10.0
+            st, learning_period=20.0, eval_every=3, eval_duration=3.0, final_eval_duration=5.0
         )
     elif learning_period is not None:
         st = replace(st, learning_period=float(learning_period))

@@ -1,0 +1,32 @@
+import json
+
+import pytest
+
+
+def _check(s, tmp_path, name, counts):
+    assert s["short"] is True and s["complete"] is True
+    c = s["counts"]
+    assert (c["states"], c["actions"], c["state_action_pairs"]) == counts
+    assert tuple(s["thesis"]["counts"]) == counts
+    run = s["runs"][0]
+    assert run["learn_time_s"] >= 20.0 - 1e-9 and run["steps"] > 10
+    fe = run["final_eval"]
+    assert fe["duration_s"] > 0 and set(fe["oscillation"]) == set(run["oscillation_names"])
+    assert s["evolved_sine_here"]["evaluations"] == 3
+    assert s["thesis_evolved_sine_cm_s"] > 3.0
+    for f in ("qlearning_curves.png", "qlearning_eval.png", "qlearning_episodes.csv"):
+        assert (tmp_path / "seed0" / f).stat().st_size > 100
+    saved = json.loads((tmp_path / f"qlearning_{name}.json").read_text())
+    assert saved["counts"] == c
+
+
+def test_minibot_short(tmp_path, load_example, capsys):
+    s = load_example("70_qlearning_minibot.py").run(tmp_path, short=True, seeds=(0,), workers=0)
+    _check(s, tmp_path, "minibot", (49, 9, 361))
+    assert "minibot: 49 states, 9 actions, 361 state-action pairs" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_tripod_short(tmp_path, load_example):
+    s = load_example("71_qlearning_tripod.py").run(tmp_path, short=True, seeds=(0,), workers=0)
+    _check(s, tmp_path, "tripod", (343, 27, 6859))
