@@ -15,7 +15,6 @@ internal steps and rejects communication steps that are not whole multiples of `
 from __future__ import annotations
 
 import math
-import os
 import re
 import shutil
 import subprocess
@@ -28,6 +27,8 @@ from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import casadi as ca
+
+import loco_io
 
 from ..errors import FmuError
 
@@ -474,11 +475,10 @@ def export_fmu(
         else:
             xml = _xml(model, guid, src_name)
         (root / "modelDescription.xml").write_text(xml)
-        fd, tmp_zip = tempfile.mkstemp(dir=path.parent or ".", suffix=".fmu.tmp")
-        os.close(fd)
-        with zipfile.ZipFile(tmp_zip, "w", zipfile.ZIP_DEFLATED) as z:
+        with loco_io.atomic_path(path) as tmp_zip, zipfile.ZipFile(
+            tmp_zip, "w", zipfile.ZIP_DEFLATED
+        ) as z:
             for f in sorted(root.rglob("*")):
                 if f.is_file():
                     z.write(f, f.relative_to(root).as_posix())
-        os.replace(tmp_zip, path)
     return path
