@@ -26,7 +26,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from cosim.envs import LocomotionEnv
+from cosim.learning.envs import LocomotionEnv
 from cosim.learning.qlearning import QLearningRun, thesis_settings
 
 

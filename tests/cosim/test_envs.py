@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import cosim.envs
-from cosim.envs import ENV_IDS, LocomotionEnv, env_id
+import cosim.learning.envs
+from cosim.learning.envs import ENV_IDS, LocomotionEnv, env_id
 from cosim.learning.qlearning import QLearningError, TaskSettings
 from cosim.links import LinkSettings
 from multibody import MORPHOLOGIES
@@ -21,7 +21,7 @@ FAST = TaskSettings(step_time_limit=0.02)  # 2 control periods per step: API, no
 def test_one_id_per_shipped_configuration():
     assert set(ENV_IDS) == {env_id(n) for n in MORPHOLOGIES.names()}
     assert "loco_cosim/Minibot-v0" in ENV_IDS and "loco_cosim/YamorSnake-v0" in ENV_IDS
-    assert cosim.envs.register_envs() == ENV_IDS  # idempotent
+    assert cosim.learning.envs.register_envs() == ENV_IDS  # idempotent
 
 
 @pytest.mark.parametrize("eid", ENV_IDS)
@@ -115,7 +115,7 @@ def test_bad_arguments_are_refused():
 
 def test_make_with_module_prefix_from_a_fresh_interpreter():
     code = (
-        "import gymnasium as gym; e = gym.make('cosim.envs:loco_cosim/Minibot-v0');"
+        "import gymnasium as gym; e = gym.make('cosim.learning.envs:loco_cosim/Minibot-v0');"
         "o, i = e.reset(seed=0); print(o.shape)"
     )
     env = dict(os.environ, PYTHONPATH=str(ROOT))

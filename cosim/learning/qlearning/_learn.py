@@ -20,7 +20,9 @@ import numpy as np
 from cosim.learning.qlearning._agent import QSettings, epsilon_greedy, greedy, new_table, q_update
 from cosim.learning.qlearning._task import LocomotionTask, TaskSettings
 from cosim.learning.qlearning.errors import CheckpointError, QLearningError
-from cosim.result import atomic_write_bytes, atomic_write_text, dump_json
+from loco_io import write_bytes as atomic_write_bytes
+from loco_io import write_json as dump_json
+from loco_io import write_text as atomic_write_text
 
 __all__ = [
     "EPISODE_COLUMNS",

@@ -16,7 +16,8 @@ import numpy as np
 
 from cosim.learning.qlearning._analysis import oscillation_table, phase_differences
 from cosim.learning.qlearning._learn import LearningSettings, QLearningRun, thesis_settings
-from cosim.result import atomic_write_bytes, dump_json
+from loco_io import write_bytes as atomic_write_bytes
+from loco_io import write_json as dump_json
 
 __all__ = ["THESIS_CHAPTER6", "THESIS_SINE_CM_S", "learn_one", "reproduce", "sine_gait_speed"]
 
@@ -123,7 +124,12 @@ def _plot_eval(ev, names, path: Path, title: str) -> None:
 
 def sine_gait_speed(configuration: str, short: bool, seed: int = 0) -> dict:
     """Speed of a sinusoidal gait (eq. 3.1) evolved on this plant (small GA/ES, 10 s crawls)."""
-    from cosim.evolution import EvolutionSettings, evolve, genome_to_sine_gait, sine_gait_space
+    from cosim.learning.evolution import (
+        EvolutionSettings,
+        evolve,
+        genome_to_sine_gait,
+        sine_gait_space,
+    )
     from multibody import SimulationDiverged, build_robot, load_morphology, run_gait
 
     duration = 2.0 if short else 10.0

@@ -25,7 +25,7 @@ def register_envs() -> tuple[str, ...]:
         if i not in registry:
             register(
                 id=i,
-                entry_point="cosim.envs._locomotion:LocomotionEnv",
+                entry_point="cosim.learning.envs._locomotion:LocomotionEnv",
                 kwargs={"configuration": cfg},
                 max_episode_steps=None,
             )
