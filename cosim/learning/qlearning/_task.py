@@ -4,8 +4,9 @@ One learning step sends new set-points, then advances the robot in control perio
 module is within ``reach_tolerance`` of its set-point or ``step_time_limit`` has passed
 (Algorithm 5, line 7). The reward is ``exp(v_f)`` (eq. 6.23), ``v_f`` the marker's velocity over
 the step along the robot's forward direction, expressed in the robot frame at the start of the
-step (eq. 6.22); a flipped robot (marker part's "up" axis below horizontal) ends the episode
-with reward -1. Both Q-learning and the Gymnasium environment use this module.
+step (eq. 6.22); a flipped robot ends the episode with reward -1 (flipped: its bodies' start
+"up" axes point below horizontal on average, :meth:`LocomotionTask.uprightness`). Both
+Q-learning and the Gymnasium environment use this module.
 """
 
 from __future__ import annotations
@@ -217,12 +218,28 @@ class LocomotionTask:
         )
         self._n_ctrl = max(1, int(round(s.step_time_limit / s.control_period)))
         self.targets = np.zeros(self.sim.n_joints)
+        self.sim.reset()  # every body's "up" axis (its own frame) in the flat zero pose
+        self._up_axes = [
+            self.sim.body_pose(b)[0].T[:, 2] for b in range(len(self.sim.body_names))
+        ]
 
     @staticmethod
     def joint_bounds(morph: Morphology) -> tuple[np.ndarray, np.ndarray]:
         """Servo ranges of the modules (joint order), rad."""
         servos = [morph.part(m).part_type.servo for m in morph.module_names]
         return np.array([sv.q_min for sv in servos]), np.array([sv.q_max for sv in servos])
+
+    def uprightness(self) -> float:
+        """Mean over the rigid bodies of the vertical component of each one's start "up" axis.
+
+        1 flat as built, 0 on average on edge, -1 upside down. The robot counts as flipped
+        below 0: one module bent upright at a bound (the Minibot's end segments stand vertical
+        at +-90 deg) is not a flip, the whole robot on its back is.
+        """
+        sim = self.sim
+        return float(
+            np.mean([(sim.body_pose(b)[0] @ u)[2] for b, u in enumerate(self._up_axes)])
+        )
 
     @property
     def time(self) -> float:
@@ -270,9 +287,9 @@ class LocomotionTask:
         except SimulationDiverged:
             dt = max(sim.time - t0, s.control_period)
             return StepOutcome(FLIP_REWARD, np.zeros(2), 0.0, dt, False, True, True)
-        p1, _, upright = sim.marker_state()
+        p1 = sim.marker_state()[0]
         dt = sim.time - t0
         v, v_f = forward_velocity(p0, p1, h0, dt, self.forward_angle)
-        flipped = not upright
+        flipped = self.uprightness() < 0.0
         r = step_reward(v_f, flipped, s.velocity_scale)
         return StepOutcome(r, v, v_f, dt, reached, flipped)
