@@ -136,7 +136,7 @@ def sine_gait_speed(configuration: str, short: bool, seed: int = 0) -> dict:
     es = (
         EvolutionSettings(population=3, elites=1, generations=1, seed=seed)
         if short
-        else EvolutionSettings(population=10, elites=2, generations=4, seed=seed)
+        else EvolutionSettings(population=6, elites=1, generations=2, seed=seed)
     )
     sim = build_robot(load_morphology(configuration))
     space = sine_gait_space(sim.joint_names)
