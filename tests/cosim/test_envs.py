@@ -92,14 +92,17 @@ def test_link_delay_and_loss_reach_the_observation():
         rows = []
         for _ in range(3):
             obs, *_ = env.step(np.array([2, 0]))
-            rows.append((obs[0:2].copy(), obs[7:11].copy()))  # own q; (q1 at 0, q0 at 1)
+            # own q; then per directed edge (source -> receiver) the source's (q, qd):
+            # [q0, qd0] as module 1 receives it, [q1, qd1] as module 0 receives it
+            rows.append((obs[0:2].copy(), obs[7:11].copy()))
         return rows
 
     direct = neighbour_obs(LinkSettings())
-    # direct link: module 1 sees module 0's current angle
-    assert direct[-1][1][2] == pytest.approx(direct[-1][0][0], abs=1e-6)
+    # direct link: each module sees the other's current angle
+    assert direct[-1][1][0] == pytest.approx(direct[-1][0][0], abs=1e-6)
+    assert direct[-1][1][2] == pytest.approx(direct[-1][0][1], abs=1e-6)
     delayed = neighbour_obs(LinkSettings(delay=0.05))
-    assert abs(delayed[0][1][2] - delayed[0][0][0]) > 1e-3  # 50 ms old while moving
+    assert abs(delayed[0][1][0] - delayed[0][0][0]) > 1e-3  # 50 ms old while moving
     lost = neighbour_obs(LinkSettings(loss=1.0))
     assert all(np.all(r[1] == 0.0) for r in lost)  # nothing arrives
 
