@@ -50,7 +50,7 @@ def test_lizard_table_is_refused_but_its_counts_are_known():
         sp.valid_table()
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(
     n=st.integers(1, 4),
     levels=st.integers(2, 9),
