@@ -121,8 +121,9 @@ class LocomotionEnv(gym.Env):
         self._received[:] = 0.0
         self._tick = 0
 
-    def _feed_links(self, sim) -> None:
-        self._tick += 1
+    def _feed_links(self, sim, advance: bool = True) -> None:
+        """Sample every link at the current tick and read what it delivers (each period)."""
+        self._tick += int(advance)
         if not self._links:
             return
         q, qd = sim.joint_positions(), sim.read_sensors().qd
@@ -160,9 +161,7 @@ class LocomotionEnv(gym.Env):
         else:
             self._levels = self.task.reset(None)
         self._new_links()
-        if self._links:
-            self._feed_links(self.task.sim)
-            self._tick = 0
+        self._feed_links(self.task.sim, advance=False)  # tick 0: the start state is sent
         return self._observation(), self._info()
 
     def step(self, action):
