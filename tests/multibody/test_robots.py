@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from multibody import (
+    FEED_KINDS,
     ContactSettings,
     SimSettings,
     SineGait,
@@ -47,23 +48,56 @@ def test_minibot_direction_follows_sign_of_phase_difference():
     assert fwd.upright and back.upright
 
 
-@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
-def test_default_settings_match_stiff_reference(name):
-    """Crawl distance at the default settings within 10 % of a 0.5 ms, tight-tolerance run.
-
-    Short (3 s) gaits keep the test in budget; the benchmark repeats this with longer gaits.
-    """
+def _match_stiff_reference(name: str, settings: SimSettings, duration: float, tol: float):
+    """Every validation gait's xy crawl within ``tol`` of the stiff reference of the same feed."""
     morph = load_morphology(name)
-    fast = build_robot(morph, SimSettings())
-    ref = build_robot(morph, SimSettings.reference())
+    fast = build_robot(morph, settings)
+    ref = build_robot(morph, SimSettings.reference(feed=settings.feed))
     gaits = validation_gaits(name)
     assert len(gaits) >= 4
     for g in gaits:
-        a = run_gait(fast, g, 3.0)
-        b = run_gait(ref, g, 3.0)
+        a = run_gait(fast, g, duration)
+        b = run_gait(ref, g, duration)
         assert b.distance > 0.003, f"{name} {g.name}: reference barely moves"
         err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
-        assert err < 0.10, f"{name} {g.name}: {100 * err:.1f} % off the reference"
+        assert err < tol, f"{name} {g.name} ({settings.feed}): {100 * err:.1f} % off the reference"
+
+
+@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
+def test_default_settings_match_stiff_reference(name):
+    """Crawl distance at the default settings within 5 % of a 0.5 ms, tight-tolerance run.
+
+    5 s gaits (the first second is the amplitude ramp): at 3 s the Y-bot's reversed 1.05 wave
+    crawls 28 mm and was 5.4 % off (1.5 mm); at 5 s the worst gaits are 4.1 % (Y-bot), 3.9 %
+    (Lizard), 1.1 % (Minibot); at 10 s 3.4 % (Y-bot), 1.9 % (Minibot) and 5.3 % (Lizard wave,
+    the 0.2.0 defaults 5.2 %; ``docs/notes/multibody-feed.md``).
+    """
+    _match_stiff_reference(name, SimSettings(), 5.0, 0.05)
+
+
+@pytest.mark.parametrize("feed", [f for f in FEED_KINDS if f != SimSettings().feed])
+def test_every_feed_matches_its_stiff_reference_short(feed):
+    """The other feeds on the cheapest robot, 2 s (the full set is the slow test below)."""
+    _match_stiff_reference("minibot", SimSettings(feed=feed), 2.0, 0.05)
+
+
+#: Run length of the slow per-feed test: where each robot's crawl is long enough to measure and
+#: not yet dominated by its sensitivity (docs/notes/multibody-feed.md).
+SLOW_FEED_DURATION = {"minibot": 10.0, "ybot": 10.0, "lizard": 5.0}
+
+
+@pytest.mark.slow  # ~15 min on 2 cores
+@pytest.mark.parametrize("feed", FEED_KINDS)
+@pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
+def test_every_feed_matches_its_stiff_reference(name, feed):
+    """Every feed on every robot, four gaits.
+
+    Minibot and Y-bot over 10 s: measured at most 1.9 % and 4.2 % (the extrapolating feed on the
+    Y-bot's reversed 1.05 wave, which at 5 s is 5.9 % off a 52 mm crawl). The Lizard over 5 s:
+    over 10 s its wave gaits end 4.9-6.1 % from their references with every feed, the 0.2.0
+    defaults included (5.2 %): its sensitivity over a long run, not a feed effect.
+    """
+    _match_stiff_reference(name, SimSettings(feed=feed), SLOW_FEED_DURATION[name], 0.05)
 
 
 def _bottom_vs_every_corner(name: str, corners: str) -> list[tuple[np.ndarray, np.ndarray]]:
