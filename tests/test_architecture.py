@@ -141,7 +141,7 @@ def test_python_dash_m_on_a_moved_module_still_runs():
     import sys
 
     proc = subprocess.run(
-        [sys.executable, "-W", "always::DeprecationWarning", "-m", "cosim.paper"],
+        [sys.executable, "-W", "always::DeprecationWarning", "-m", "cosim.paper", "--help"],
         capture_output=True,
         text=True,
         timeout=120,
