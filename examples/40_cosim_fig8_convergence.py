@@ -67,15 +67,19 @@ def _summarise(rows, short, p) -> dict:
         for policy in POLICIES:
             sel = [r for r in rows if r[0] == system and r[2] == policy]
             steps = sorted({r[1] for r in sel})
-            mean, n_conv = [], []
+            mean, sd, n_conv = [], [], []
             for k in steps:
                 vals = [r[4] for r in sel if r[1] == k]
                 finite = [v for v in vals if np.isfinite(v)]
                 n_conv.append(len(finite))
-                mean.append(float(np.mean(finite)) if len(finite) == len(vals) else None)
+                every = len(finite) == len(vals)
+                mean.append(float(np.mean(finite)) if every else None)
+                # SD over the random starts: the paper's error bars
+                sd.append(float(np.std(finite, ddof=1)) if every and len(finite) > 1 else None)
             res[f"{system}_{policy}"] = {
                 "comm_steps": steps,
                 "mean_cycles": mean,
+                "sd_cycles": sd,
                 "n_converged": n_conv,
             }
     for key in ("chain_zero", "chain_hold"):
@@ -111,12 +115,17 @@ def _write(out: Path, rows, summary: dict) -> None:
                 [r[1] for r in sel], [r[4] for r in sel], mk, alpha=0.4, label=f"{policy} (trials)"
             )
             d = summary[f"{system}_{policy}"]
-            pts = [(k, v) for k, v in zip(d["comm_steps"], d["mean_cycles"], strict=True) if v]
+            pts = [
+                (k, v, e or 0.0)
+                for k, v, e in zip(d["comm_steps"], d["mean_cycles"], d["sd_cycles"], strict=True)
+                if v
+            ]
             if pts:
-                ax.plot(*zip(*pts, strict=True), "-", label=f"{policy} mean")
+                ks, vs, es = zip(*pts, strict=True)
+                ax.errorbar(ks, vs, yerr=es, fmt="-", capsize=2, label=f"{policy} mean +- SD")
         title = "5-oscillator chain" if system == "chain" else "with the YaMoR snake body"
         ax.set(xlabel="communication step (integration steps of 10 ms)", title=title)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper left", frameon=False)
     axes[0].set_ylabel("cycles to converge (all lags within 0.1 rad)")
     fig.suptitle("Fig. 8: convergence vs communication step (missing points: not converged)")
     fig.tight_layout()

@@ -68,10 +68,17 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
             summary[f"{system}_{policy}"] = {
                 "delay_s": ds,
                 "mean_error_rad": [float(np.mean([r[4] for r in sel if r[1] == d])) for d in ds],
+                # SD over the random starts, the paper's error bars
+                "mean_error_sd_rad": [_sd([r[4] for r in sel if r[1] == d]) for d in ds],
                 "max_error_rad": [float(np.max([r[5] for r in sel if r[1] == d])) for d in ds],
             }
     _write(out, rows, summary)
     return summary
+
+
+def _sd(values) -> float:
+    """Sample SD over the trials (0 for one trial)."""
+    return float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
 
 
 def _write(out: Path, rows, summary: dict) -> None:
@@ -90,7 +97,10 @@ def _write(out: Path, rows, summary: dict) -> None:
         if not isinstance(d, dict) or "delay_s" not in d:
             continue
         x = 1000 * np.array(d["delay_s"])
-        (line,) = ax.plot(x, d["mean_error_rad"], "o-", label=f"{key} mean")
+        line = ax.errorbar(
+            x, d["mean_error_rad"], yerr=d["mean_error_sd_rad"], fmt="o-", capsize=2,
+            label=f"{key} mean +- SD",
+        )[0]
         ax.plot(x, d["max_error_rad"], "--", color=line.get_color(), label=f"{key} max")
     ax.set(
         xlabel="link delay (ms)",
@@ -98,7 +108,7 @@ def _write(out: Path, rows, summary: dict) -> None:
         title=f"Fig. 9: phase-lag error vs delay (communication step "
         f"{1000 * summary['comm_period_s']:.0f} ms)",
     )
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.tight_layout()
     save_figure(fig, out / "fig9_delay.png")
     save_json(out / "fig9_delay.json", summary)

@@ -23,18 +23,7 @@ import math
 from pathlib import Path
 
 from _common import cli
-from _gait_search import SearchSpace, search
-
-from cosim.gait import Gait
-
-
-def symmetric_ybot_gait(g, n_modules: int) -> Gait:
-    """Module order of the Y-bot: head_1, head_2, spine, tail; both heads alike."""
-    f, rh, xh, rs, xs, rt, xt, ps, pt = (float(v) for v in g)
-    return Gait(
-        frequency=f, amplitude=(rh, rh, rs, rt), offset=(xh, xh, xs, xt), phase=(0.0, 0.0, ps, pt)
-    )
-
+from _gait_search import SearchSpace, search, symmetric_ybot_gait
 
 SPACE = SearchSpace(
     morphology="ybot",

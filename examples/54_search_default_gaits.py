@@ -20,22 +20,9 @@ import math
 from pathlib import Path
 
 from _common import cli, save_json
-from _gait_search import SearchSpace, search
-
-from cosim.gait import Gait
+from _gait_search import SearchSpace, search, travelling_wave
 
 ROBOTS = ("minibot", "tripod", "quadropod", "lizard", "yamor_tripod", "yamor_quadruped")
-
-
-def travelling_wave(g, n_modules: int) -> Gait:
-    """Every module (R, X); module k at phase ``k * lag``."""
-    f, r, x, lag = (float(v) for v in g)
-    return Gait(
-        frequency=f,
-        amplitude=(r,) * n_modules,
-        offset=(x,) * n_modules,
-        phase=tuple(k * lag for k in range(n_modules)),
-    )
 
 
 def space(robot: str) -> SearchSpace:

@@ -47,6 +47,26 @@ class SearchSpace:
         return self.to_gait(np.asarray(genome, dtype=float), n_modules)
 
 
+# gait families (top-level functions, so that worker processes can unpickle them)
+def symmetric_ybot_gait(g, n_modules: int) -> Gait:
+    """Module order of the Y-bot: head_1, head_2, spine, tail; both heads alike."""
+    f, rh, xh, rs, xs, rt, xt, ps, pt = (float(v) for v in g)
+    return Gait(
+        frequency=f, amplitude=(rh, rh, rs, rt), offset=(xh, xh, xs, xt), phase=(0.0, 0.0, ps, pt)
+    )
+
+
+def travelling_wave(g, n_modules: int) -> Gait:
+    """Every module (R, X); module k at phase ``k * lag``."""
+    f, r, x, lag = (float(v) for v in g)
+    return Gait(
+        frequency=f,
+        amplitude=(r,) * n_modules,
+        offset=(x,) * n_modules,
+        phase=tuple(k * lag for k in range(n_modules)),
+    )
+
+
 def evaluate(space: SearchSpace, genome, n_modules: int, duration: float, seed: int) -> dict:
     """Run the main job's setting with this gait; metrics and score."""
     cfg = RunConfig(

@@ -70,3 +70,16 @@ def test_online_powell_snake_short(tmp_path, load_example):
         assert (tmp_path / f).stat().st_size > 100
     again = load_example("52_online_powell_snake.py").run(tmp_path, short=True)
     assert again["powell"] == p  # replayed from the evaluation logs, not run again
+
+
+def test_gait_searches_short(tmp_path, load_example):
+    s53 = load_example("53_search_straight_ybot.py").run(tmp_path / "53", short=True)
+    g = s53["best_gait"]
+    assert g["amplitude"][0] == g["amplitude"][1] and g["phase"][:2] == [0.0, 0.0]  # mirrored
+    assert s53["evaluations"] == 4 + 2 + 6
+    s54 = load_example("54_search_default_gaits.py").run(tmp_path / "54", short=True)
+    best = s54["robots"]["minibot"]
+    assert best["best_metrics_seed0"]["upright"] in (True, False)
+    for f in ("search.csv", "search.png", "search.json"):
+        assert (tmp_path / "53" / f).stat().st_size > 100
+        assert (tmp_path / "54" / "minibot" / f).stat().st_size > 100
