@@ -11,9 +11,9 @@ import sys
 from collections.abc import Sequence
 from dataclasses import replace
 
-from loco_io import ArgumentParser
+from loco_io import ArgumentParser, duration_argument
 
-from .durations import ACCEPTED_FORMS, parse_duration
+from .durations import ACCEPTED_FORMS
 from .errors import CosimError
 from .experiment import CONTROLLERS, Outputs, RunConfig, run_experiment
 from .gait import load_gait
@@ -24,15 +24,8 @@ from .scenario import is_scenario_file, load_scenario
 __all__ = ["build_parser", "config_from_args", "format_summary", "main"]
 
 
-def _duration(text: str) -> float:
-    try:
-        return parse_duration(text, "value")
-    except CosimError as e:
-        if "negative" in str(e) or "too small" in str(e):
-            raise argparse.ArgumentTypeError(str(e).removeprefix("value: ")) from e
-        raise argparse.ArgumentTypeError(
-            f"invalid duration {text!r}; accepted forms: {ACCEPTED_FORMS}"
-        ) from e
+#: ``type=`` of every duration option: the one duration parser of every CLI (``loco_io``).
+_duration = duration_argument()
 
 
 def _probability(text: str) -> float:

@@ -26,7 +26,6 @@ from _common import save_csv, save_figure, save_json
 from cosim.experiment import Outputs, RunConfig, build_master
 from cosim.gait import Gait
 from cosim.links import LinkSettings
-from cosim.trajectory import path_metrics
 
 MAX_LATERAL = 0.08
 MAX_HEADING = 0.35
@@ -83,19 +82,18 @@ def evaluate(space: SearchSpace, genome, n_modules: int, duration: float, seed: 
     except Exception as exc:  # a diverged simulation scores 0, like a fall
         m.close()
         return {"score": 0.0, "failure": f"{type(exc).__name__}: {exc}"}
-    t, pos = res["plant.position"]
-    _, head = res["plant.heading"]
-    upright = bool(res["plant.upright"][1][-1, 0] > 0.5)
+    pos = res["plant.position"][1]
+    pm = m.metric("path").value()  # the master's Track metric (cosim.trajectory)
+    upright = m.metric("falls").upright
     m.close()
-    pm = path_metrics(t, pos, head[:, 0])
-    speed = pm.mean_speed_cm_s if upright else 0.0
-    penalty = max(0.0, 1.0 - 5.0 * max(0.0, pm.lateral_drift_ratio - MAX_LATERAL))
-    penalty *= max(0.0, 1.0 - 2.0 * max(0.0, abs(pm.heading_drift_rad) - MAX_HEADING))
+    speed = pm["mean_speed_cm_s"] if upright else 0.0
+    penalty = max(0.0, 1.0 - 5.0 * max(0.0, pm["lateral_drift_ratio"] - MAX_LATERAL))
+    penalty *= max(0.0, 1.0 - 2.0 * max(0.0, abs(pm["heading_drift_rad"]) - MAX_HEADING))
     return {
         "score": speed * penalty,
         "upright": upright,
         "failure": None,
-        **pm.as_dict(),
+        **pm,
         "track": pos[:: max(1, len(pos) // 400), :2].tolist(),
     }
 
