@@ -11,6 +11,8 @@ of the run; results do not depend on the engine or the number of workers. See
 
 Tasks: :class:`GaitTask` (a compiled controller on an Exudyn robot, fitness = distance;
 carries the controller's C source to remote workers) and :class:`ToyTask` (a cheap stand-in).
+:data:`SPACES` names the search spaces (:class:`SearchSpace`: the few coordinates an
+optimiser searches, mapped onto a controller's full vector; the paper's CPG spaces).
 :class:`GaitEvaluator` is the one-at-a-time ``evaluate(genome)`` of a numpy sine gait through
 the co-simulation master (links, delay and loss apply).
 """
@@ -41,12 +43,23 @@ from .records import (
     TaskResult,
     candidates_of,
 )
+from .spaces import (
+    PAPER_FIXED,
+    SPACES,
+    SearchSpace,
+    SearchSpaceError,
+    cpg_network_parameters,
+    make_space,
+    space_names,
+)
 from .toy import ToyTask
 from .worker import Sandbox, evaluate_inline, run_candidate
 
 __all__ = [
     "ENGINES",
     "FAILURE_KINDS",
+    "PAPER_FIXED",
+    "SPACES",
     "Candidate",
     "CompiledSource",
     "DaskEngine",
@@ -61,6 +74,8 @@ __all__ = [
     "GaitTask",
     "ProcessEngine",
     "Sandbox",
+    "SearchSpace",
+    "SearchSpaceError",
     "SerialEngine",
     "TaskEvaluator",
     "TaskResult",
@@ -69,10 +84,13 @@ __all__ = [
     "candidates_of",
     "check_scheduler_address",
     "controller_kinds",
+    "cpg_network_parameters",
     "engine_from_args",
     "evaluate_batch",
     "evaluate_inline",
     "evolve_batches",
     "make_engine",
+    "make_space",
     "run_candidate",
+    "space_names",
 ]
