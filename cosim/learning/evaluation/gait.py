@@ -28,9 +28,13 @@ from typing import Any
 
 import numpy as np
 
+from .phases import phase_statistics
 from .records import Candidate, EvaluationError, EvaluationFailed, TaskResult
 
 __all__ = ["CompiledSource", "GaitSpec", "GaitTask", "controller_kinds"]
+
+#: :meth:`Candidate.stream` purposes of the gait task: start angles, initial CPG phases.
+STREAM_START, STREAM_PHASES = 0, 1
 
 
 def _controller_classes() -> dict[str, tuple[type, dict]]:
@@ -85,6 +89,23 @@ class GaitSpec:
         (heterogeneous sinusoidal and Fourier, homogeneous inverse-sinusoid and neural).
     controller_options : tuple of (str, value)
         More keyword arguments of the controller class (e.g. ``(("harmonics", 3),)``).
+    start_spread : float
+        Start pose perturbation, rad (>= 0): every joint starts at an angle drawn uniformly
+        in ``[-start_spread, start_spread]`` (clipped to the servo range) from the
+        candidate's own random stream (:meth:`Candidate.stream`, its run seed and identity
+        including ``trial``, never the worker), so repeated trials of one gait differ and the
+        records stay engine-independent. 0 (default): the built pose, no draw.
+    phase_metrics : bool
+        Record the joint angles and add metric ``"phase"``: per module pair the circular
+        mean and SD of the phase difference after ``phase_settle`` (see
+        :func:`~cosim.learning.evaluation.phases.phase_statistics`); ``None`` with a
+        ``"phase_note"`` when the window holds fewer than two periods of the gait.
+    phase_settle : float
+        Settling time before the phase analysis window, s (< ``duration``).
+    tip_check : float
+        Interval of the tip-over check, s (a whole number of control steps): metrics
+        ``tipped`` and ``tipped_at_s`` (the first check at which the marker part was flipped,
+        ``None`` if never), whatever the robot does afterwards.
     """
 
     morphology: str = "ybot"
@@ -98,6 +119,10 @@ class GaitSpec:
     max_rate: float = math.inf
     homogeneous: bool | None = None
     controller_options: tuple[tuple[str, Any], ...] = field(default_factory=tuple)
+    start_spread: float = 0.0
+    phase_metrics: bool = False
+    phase_settle: float = 2.0
+    tip_check: float = 0.1
 
     def __post_init__(self) -> None:
         kinds = controller_kinds()
@@ -111,17 +136,32 @@ class GaitSpec:
                 raise EvaluationError(f"GaitSpec.{name} must be a finite number > 0, got {v!r}")
         if not self.max_rate > 0:
             raise EvaluationError(f"GaitSpec.max_rate must be > 0 rad/s, got {self.max_rate!r}")
-        n = self.duration / self.control_step
-        if abs(n - round(n)) > 1e-9 * max(1.0, n):
+        for name in ("duration", "tip_check"):
+            n = getattr(self, name) / self.control_step
+            if not n >= 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
+                raise EvaluationError(
+                    f"GaitSpec.{name} ({getattr(self, name)} s) must be a whole number of "
+                    f"control steps ({self.control_step} s)"
+                )
+        if not (math.isfinite(self.start_spread) and 0 <= self.start_spread <= math.pi):
             raise EvaluationError(
-                f"GaitSpec.duration ({self.duration} s) must be a whole number of control "
-                f"steps ({self.control_step} s)"
+                f"GaitSpec.start_spread must be in [0, pi] rad, got {self.start_spread!r}"
+            )
+        if self.phase_metrics and not 0 <= self.phase_settle < self.duration:
+            raise EvaluationError(
+                f"GaitSpec.phase_settle must be in [0, duration = {self.duration}) s, "
+                f"got {self.phase_settle!r}"
             )
 
     @property
     def steps(self) -> int:
         """Control steps per evaluation."""
         return int(round(self.duration / self.control_step))
+
+    @property
+    def tip_every(self) -> int:
+        """Control steps between tip-over checks."""
+        return int(round(self.tip_check / self.control_step))
 
     def sim_settings(self):
         """The :class:`multibody.SimSettings` of the robot."""
@@ -261,10 +301,17 @@ class GaitTask:
             )
         if not np.all(np.isfinite(params)):
             raise EvaluationFailed("nan", f"non-finite parameters {params.tolist()}")
-        sim.reset()
+        q0 = None
+        if spec.start_spread > 0:
+            n = len(self.modules)
+            q0 = candidate.stream(STREAM_START).uniform(-spec.start_spread, spec.start_spread, n)
+        sim.reset(q0)
         p0 = sim.marker_pose()[1]
-        inst = controller.make_instance(params, ServoLimits(max_rate=spec.max_rate))
+        inst = controller.make_instance(params, ServoLimits(max_rate=spec.max_rate), q0)
         dt, closed = spec.control_step, controller.closed_loop
+        every = spec.tip_every
+        record = np.empty((spec.steps, len(self.modules))) if spec.phase_metrics else None
+        tipped_at = None
         t = 0.0
         try:
             for k in range(spec.steps):
@@ -274,8 +321,14 @@ class GaitTask:
                     raise EvaluationFailed("nan", f"controller output {u.tolist()} at t = {t} s")
                 sim.set_targets(u)
                 sim.advance(dt)
+                if record is not None:
+                    record[k] = sim.joint_positions()
+                if tipped_at is None and (k + 1) % every == 0 and not sim.upright():
+                    tipped_at = (k + 1) * dt
         except SimulationDiverged as exc:
-            raise EvaluationFailed("diverged", str(exc), {"time_s": exc.time}) from None
+            metrics = {"time_s": exc.time, "tipped": tipped_at is not None}
+            metrics["tipped_at_s"] = tipped_at
+            raise EvaluationFailed("diverged", str(exc), metrics) from None
         s = sim.read_sensors()
         d = s.marker_position - p0
         dist = float(math.hypot(d[0], d[1]))
@@ -286,7 +339,17 @@ class GaitTask:
             "heading_rad": float(s.heading),
             "upright": bool(s.upright),
             "solver_steps": int(sim.solver_steps),
+            "tipped": tipped_at is not None or not s.upright,
+            "tipped_at_s": tipped_at if tipped_at is not None or s.upright else spec.duration,
         }
+        if q0 is not None:
+            metrics["start_angles_rad"] = q0.tolist()
+        if record is not None:
+            try:
+                metrics["phase"] = phase_statistics(record, dt, spec.phase_settle, self.modules)
+            except EvaluationError as exc:  # e.g. a gait too slow for the window: no phases
+                metrics["phase"] = None
+                metrics["phase_note"] = str(exc)
         if not s.upright:
             raise EvaluationFailed(
                 "fell", "the robot ended flipped (marker part upside down)", metrics

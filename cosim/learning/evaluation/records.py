@@ -117,6 +117,16 @@ class Candidate:
         """A fresh generator of the candidate's random stream."""
         return np.random.default_rng(self.seed_sequence())
 
+    def stream(self, purpose: int) -> np.random.Generator:
+        """A fresh generator of sub-stream ``purpose`` (>= 0) of the candidate's identity.
+
+        Independent of :meth:`rng` and of every other purpose, so a task that draws for two
+        things (start angles, initial CPG phases) gets the same numbers for each whatever it
+        draws for the other.
+        """
+        seq = np.random.SeedSequence(self.run_seed, spawn_key=(*self.key, 1 << 32, int(purpose)))
+        return np.random.default_rng(seq)
+
     @property
     def vector(self) -> np.ndarray:
         """``params`` as a float array."""
