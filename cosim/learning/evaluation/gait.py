@@ -30,6 +30,7 @@ import numpy as np
 
 from .phases import phase_statistics
 from .records import Candidate, EvaluationError, EvaluationFailed, TaskResult
+from .spaces import SPACES, SearchSpace, make_space
 
 __all__ = ["CompiledSource", "GaitSpec", "GaitTask", "controller_kinds"]
 
@@ -49,6 +50,7 @@ def _controller_classes() -> dict[str, tuple[type, dict]]:
         "tfc": (oc.FourierController, {"harmonics": 2}),
         "invsin": (oc.InverseSinusoidalController, {}),
         "neural": (oc.NeuralOscillatorController, {}),
+        "cpg": (oc.CpgController, {}),
     }
 
 
@@ -67,8 +69,10 @@ class GaitSpec:
         Built-in morphology name (``"ybot"``, ``"tripod"``, ...) or a morphology file.
     controller : str
         Controller kind (:func:`controller_kinds`: ``"sinusoidal"`` (thesis eq. 3.1),
-        ``"ffc"``, ``"tfc"`` (Fourier, 1 and 2 harmonics), ``"invsin"``, ``"neural"``), the
-        names of :mod:`cosim`'s controller registry.
+        ``"ffc"``, ``"tfc"`` (Fourier, 1 and 2 harmonics), ``"invsin"``, ``"neural"``,
+        ``"cpg"`` (the paper's CPG on the morphology's connection graph, every bias 0 and
+        weight 5 /s by default, loops filled)), the names of :mod:`cosim`'s controller
+        registry.
     duration : float
         Simulated time of one evaluation, s (thesis: 10 s).
     cof : float
@@ -106,6 +110,10 @@ class GaitSpec:
         Interval of the tip-over check, s (a whole number of control steps): metrics
         ``tipped`` and ``tipped_at_s`` (the first check at which the marker part was flipped,
         ``None`` if never), whatever the robot does afterwards.
+    space : str
+        Search space (a name of :data:`~cosim.learning.evaluation.spaces.SPACES`): the
+        candidates' vectors are its coordinates, expanded to the controller's full vector on
+        the worker. ``"full"`` (default): the full vector itself.
     """
 
     morphology: str = "ybot"
@@ -123,12 +131,17 @@ class GaitSpec:
     phase_metrics: bool = False
     phase_settle: float = 2.0
     tip_check: float = 0.1
+    space: str = "full"
 
     def __post_init__(self) -> None:
         kinds = controller_kinds()
         if self.controller not in kinds:
             raise EvaluationError(
                 f"GaitSpec.controller must be one of {kinds}, got {self.controller!r}"
+            )
+        if self.space not in SPACES:
+            raise EvaluationError(
+                f"GaitSpec.space must be one of {SPACES.names()}, got {self.space!r}"
             )
         for name in ("duration", "control_step", "cof", "max_speed", "max_angular_speed"):
             v = getattr(self, name)
@@ -174,12 +187,24 @@ class GaitSpec:
             max_angular_speed=self.max_angular_speed,
         )
 
-    def make_controller(self, modules: tuple[str, ...]):
-        """The controller object for ``modules`` (uncompiled)."""
+    def make_controller(
+        self, modules: tuple[str, ...], edges: tuple[tuple[str, str], ...] | None = None
+    ):
+        """The controller object for ``modules`` (uncompiled).
+
+        ``edges`` (the morphology's connection graph, module pairs) are needed by the CPG:
+        one coupling per edge (weight 5 /s, bias 0; a loop's last bias filled).
+        """
         cls, fixed = _controller_classes()[self.controller]
         kw = {**fixed, **dict(self.controller_options)}
         if self.homogeneous is not None:
             kw["homogeneous"] = self.homogeneous
+        if self.controller == "cpg":
+            from oscillators.graph import from_connection_graph
+
+            if edges is None:
+                raise EvaluationError("the cpg controller needs the morphology's connection graph")
+            return cls(from_connection_graph(modules, edges, fill=True), **kw)
         return cls(modules, **kw)
 
 
@@ -237,11 +262,16 @@ class GaitTask:
     modules : tuple of str
         Controlled modules (the morphology's modules, in joint order).
     names : tuple of str
-        Parameter names in vector order.
+        Names of the candidates' vector: the search space's coordinates (for ``"full"``
+        the controller's parameters in layout order).
     lower, upper : tuple of float
-        Parameter bounds.
+        Bounds of the candidates' vector.
     step, prepare : CompiledSource
         The controller's compiled servo-safe step and parameter preparation, as C source.
+    edges : tuple of (str, str)
+        The morphology's connection graph (the CPG's couplings).
+    space : SearchSpace
+        The search space (candidate vector -> the controller's full vector).
     """
 
     spec: GaitSpec
@@ -251,6 +281,8 @@ class GaitTask:
     upper: tuple[float, ...]
     step: CompiledSource
     prepare: CompiledSource
+    edges: tuple[tuple[str, str], ...] = ()
+    space: SearchSpace | None = None
 
     @classmethod
     def build(cls, spec: GaitSpec | None = None) -> GaitTask:
@@ -265,17 +297,31 @@ class GaitTask:
                 f"GaitSpec.morphology {spec.morphology!r}: {len(modules)} modules but "
                 f"{len(morph.joint_names)} joints; the gait task drives one hinge per module"
             )
-        c = spec.make_controller(modules)
-        lo, hi = c.layout.bounds()
+        edges = tuple(morph.connection_graph()[1])
+        c = spec.make_controller(modules, edges)
+        space = make_space(spec.space, c, "GaitSpec.space")
         return cls(
             spec,
             modules,
-            tuple(c.layout.names),
-            tuple(lo.tolist()),
-            tuple(hi.tolist()),
+            space.names,
+            space.lower,
+            space.upper,
             CompiledSource.of(c.step_function),
             CompiledSource.of(c.prepare_function),
+            edges,
+            space,
         )
+
+    def full_vector(self, params) -> np.ndarray:
+        """The controller's full parameter vector of a candidate vector (the space's ``z``)."""
+        if self.space is None:
+            return np.asarray(params, dtype=float)
+        return self.space.expand(params)
+
+    @property
+    def full_names(self) -> tuple[str, ...]:
+        """Names of the controller's full parameter vector."""
+        return self.names if self.space is None else self.space.layout
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """``(lower, upper)`` of the parameter vector."""
@@ -301,13 +347,19 @@ class GaitTask:
             )
         if not np.all(np.isfinite(params)):
             raise EvaluationFailed("nan", f"non-finite parameters {params.tolist()}")
+        full = self.full_vector(params)
         q0 = None
         if spec.start_spread > 0:
             n = len(self.modules)
             q0 = candidate.stream(STREAM_START).uniform(-spec.start_spread, spec.start_spread, n)
         sim.reset(q0)
         p0 = sim.marker_pose()[1]
-        inst = controller.make_instance(params, ServoLimits(max_rate=spec.max_rate), q0)
+        inst = controller.make_instance(full, ServoLimits(max_rate=spec.max_rate), q0)
+        if controller.kind == "cpg":  # random initial phases, as the paper's trials (R)
+            z, ticks, n_steps, p = inst.get_state()
+            n = controller.n_modules
+            z[0 : 5 * n : 5] = candidate.stream(STREAM_PHASES).uniform(0.0, 2 * math.pi, n)
+            inst.set_state((z, ticks, n_steps, p))
         dt, closed = spec.control_step, controller.closed_loop
         every = spec.tip_every
         record = np.empty((spec.steps, len(self.modules))) if spec.phase_metrics else None
@@ -370,7 +422,7 @@ def _runtime(task: GaitTask):
         from multibody import build_robot, load_morphology
 
         sim = build_robot(load_morphology(task.spec.morphology), task.spec.sim_settings())
-        controller = task.spec.make_controller(task.modules)
+        controller = task.spec.make_controller(task.modules, task.edges)
         # the libraries come from the task's source (rebuilt here when this machine's cache
         # lacks them), not from this machine's CasADi: every worker runs the same C
         controller.__dict__["compiled_step"] = task.step.load(controller.options)

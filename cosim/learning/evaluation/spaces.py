@@ -123,6 +123,7 @@ class SearchSpace:
     start: tuple[float, ...] = ()
     doc: str = ""
     picks: tuple[int, ...] = field(init=False, repr=False, compare=False)
+    identity: bool = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for attr in ("names", "layout", "wrap"):
@@ -170,6 +171,9 @@ class SearchSpace:
                 )
             picks.append(cand[0])
         object.__setattr__(self, "picks", tuple(picks))
+        diagonal = tuple((k, k, 1.0) for k in range(m))
+        same = n == m and self.terms == diagonal and not any(self.base) and not self.wrap
+        object.__setattr__(self, "identity", same)
 
     # ------------------------------------------------------------------ sizes and bounds
     @property
@@ -238,6 +242,8 @@ class SearchSpace:
             Wrong length, non-finite values or values outside the bounds (named).
         """
         arr = self._check(z, "expand")
+        if self.identity:  # bit for bit (no -0.0 + 0.0)
+            return arr.copy()
         full = np.asarray(self.base) + arr @ self.matrix().T
         if self.wrap:
             w = list(self.wrap)

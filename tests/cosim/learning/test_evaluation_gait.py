@@ -131,7 +131,7 @@ def test_evolve_cli_runs_resumes_and_rejects_bad_input(tmp_path, capsys):
 @pytest.mark.parametrize("kind", controller_kinds())
 def test_every_controller_kind_plugs_in(kind):
     task = GaitTask.build(GaitSpec(controller=kind, duration=0.2))
-    sizes = {"sinusoidal": 13, "ffc": 17, "tfc": 25, "invsin": 4, "neural": 5}  # SPEC 2.2-2.5
+    sizes = {"sinusoidal": 13, "ffc": 17, "tfc": 25, "invsin": 4, "neural": 5, "cpg": 22}  # SPEC 2
     assert task.size == sizes[kind]
     lo, hi = task.bounds()
     rec = SerialEngine().evaluate(task, candidates_of([(lo + hi) / 2]))[0]
