@@ -5,6 +5,9 @@ controller (:class:`GaitTask`), every generation evaluated as a batch on the cho
 (``--engine serial|process|dask --workers N --scheduler ADDR --eval-timeout S``). With
 ``--checkpoint`` the run resumes from the file (on any engine); ``--out`` receives a JSON
 summary (best parameters by name, distance and speed, history, engine, wall time).
+``--controller cpg --space paper_tripod --morphology yamor_tripod`` searches the paper's
+6-parameter tripod space (any :data:`~cosim.learning.evaluation.spaces.SPACES` name; a
+space that does not fit the controller or morphology is a one-line error, exit 2).
 
 Example: ``python -m cosim.learning.evaluation evolve --engine dask --workers 2
 --population 20 --generations 10 --checkpoint evo.json --out evo_summary.json``
@@ -14,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import math
 import sys
 import time
 
@@ -21,6 +25,7 @@ import loco_io
 
 from .cli import add_engine_arguments, engine_from_args
 from .gait import GaitSpec, GaitTask, controller_kinds
+from .spaces import space_names
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -32,6 +37,23 @@ def _parser() -> argparse.ArgumentParser:
     e = sub.add_parser("evolve", help="evolve a compiled controller's parameters on a robot")
     e.add_argument("--morphology", default="ybot", help="built-in name or file (default ybot)")
     e.add_argument("--controller", default="sinusoidal", choices=controller_kinds())
+    e.add_argument(
+        "--space", default="full",
+        help=f"search space ({', '.join(space_names())}; default full: every parameter)",
+    )
+    h = e.add_mutually_exclusive_group()
+    h.add_argument(
+        "--homogeneous", dest="homogeneous", action="store_const", const=True, default=None,
+        help="one module parameter set for every module",
+    )
+    h.add_argument(
+        "--heterogeneous", dest="homogeneous", action="store_const", const=False,
+        help="one parameter set per module (default: the controller's own default)",
+    )
+    e.add_argument(
+        "--start-spread", type=loco_io.number_argument(0.0, math.pi), default=0.0, metavar="RAD",
+        help="start joint angles drawn uniformly in +-RAD per candidate (default 0)",
+    )
     e.add_argument(
         "--duration", type=loco_io.duration_argument(), default=10.0,
         help="simulated time per evaluation, e.g. 10s (default 10s)",
@@ -67,7 +89,15 @@ def _evolve(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     from .records import EvaluationError
 
     try:
-        spec = GaitSpec(args.morphology, args.controller, args.duration, args.cof)
+        spec = GaitSpec(
+            args.morphology,
+            args.controller,
+            args.duration,
+            args.cof,
+            homogeneous=args.homogeneous,
+            start_spread=args.start_spread,
+            space=args.space,
+        )
         settings = EvolutionSettings(
             population=args.population,
             elites=args.elites,
@@ -106,8 +136,13 @@ def _evolve(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
         dump_json(
             args.out,
             {
-                "spec": {k: getattr(spec, k) for k in ("morphology", "controller", "duration")}
-                | {"cof": spec.cof},
+                "spec": {
+                    k: getattr(spec, k)
+                    for k in (
+                        "morphology", "controller", "space", "duration", "cof", "homogeneous",
+                        "start_spread",
+                    )
+                },
                 "settings": settings.__dict__,
                 "engine": engine.describe(),
                 "wall_time_s": wall,
@@ -115,6 +150,9 @@ def _evolve(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
                 "best_distance_m": res.best_fitness,
                 "best_speed_cm_s": 100 * res.best_fitness / spec.duration,
                 "best_params": dict(zip(task.names, res.best_genome.tolist(), strict=True)),
+                "best_full_params": dict(
+                    zip(task.full_names, task.full_vector(res.best_genome).tolist(), strict=True)
+                ),
                 "failures": sum(1 for e in res.log if e.get("failure")),
                 "history": res.history,
             },

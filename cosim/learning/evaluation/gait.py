@@ -297,6 +297,11 @@ class GaitTask:
                 f"GaitSpec.morphology {spec.morphology!r}: {len(modules)} modules but "
                 f"{len(morph.joint_names)} joints; the gait task drives one hinge per module"
             )
+        if spec.start_spread > 0 and morph.has_loops:
+            raise EvaluationError(
+                f"GaitSpec.start_spread: {spec.morphology!r} has a closed kinematic loop, so "
+                "it can only start at zero joint angles; use start_spread = 0"
+            )
         edges = tuple(morph.connection_graph()[1])
         c = spec.make_controller(modules, edges)
         space = make_space(spec.space, c, "GaitSpec.space")
