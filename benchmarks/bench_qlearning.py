@@ -8,10 +8,13 @@ Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
 * ``minibot_env_steps_per_wall_s`` the same per wall second (for comparison)
 * ``minibot_env_rtf``          simulated seconds per CPU second in those steps
 * ``qlearning_serial_wall_s`` / ``qlearning_dask2_wall_s``  wall time of the same
-  independent learning runs (Minibot, different seeds), serially in this process and on a
-  ``LocalCluster`` of 2 worker processes (1 thread each; cluster start-up excluded)
-* ``qlearning_speedup_dask_2`` their ratio (target >= 1.7 on 2 free cores); the runs are
-  checked to give bit-identical Q-tables on both engines
+  independent learning runs (Minibot, different seeds: 6 of 15 s quick, 8 of 60 s full) as
+  tasks of the evaluation engine, on its serial engine in this process and on its Dask engine
+  (a ``LocalCluster`` of 2 worker processes, 1 thread each; cluster start-up and the workers'
+  imports excluded, both warmed the same way)
+* ``qlearning_speedup_dask_2`` their ratio (target >= 1.7 on 2 free cores)
+* ``qlearning_engines_identical`` 1 when every run's Q-table (SHA-256) and learnt time agree
+  between the engines (the benchmark fails otherwise)
 * ``load_avg_1min``            the machine's 1-minute load average at the end (2 cores)
 
 Usage: ``python benchmarks/bench_qlearning.py [--quick]`` (quick: about 2-4 min when loaded).
@@ -20,13 +23,15 @@ Usage: ``python benchmarks/bench_qlearning.py [--quick]`` (quick: about 2-4 min 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import os
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from cosim.learning.envs import LocomotionEnv
+from cosim.learning.evaluation import Candidate, DaskEngine, SerialEngine, TaskResult
 from cosim.learning.qlearning import QLearningRun, thesis_settings
 
 
@@ -55,30 +60,50 @@ def env_throughput(n_steps: int) -> dict[str, float]:
     }
 
 
-def dask_speedup(n_runs: int, period: float) -> dict[str, float]:
-    from dask.distributed import Client, LocalCluster
+@dataclass(frozen=True)
+class _LearnTask:
+    """Engine task: one Minibot learning run of seed ``candidate.index``; fitness = learnt s."""
 
+    settings: object
+
+    def __call__(self, candidate) -> TaskResult:
+        table, learnt = _learn(self.settings, int(candidate.index))
+        return TaskResult(float(learnt), {"table_sha256": hashlib.sha256(table).hexdigest()})
+
+
+def _warm() -> None:
+    # imports and the compiled libraries a learning run needs, in every worker
+    QLearningRun(replace(thesis_settings("minibot"), learning_period=0.3, eval_every=0), seed=99)
+
+
+def dask_speedup(n_runs: int, period: float) -> dict[str, float]:
+    """Serial vs the evaluation engine's 2-worker Dask ``LocalCluster``, same runs."""
     st = replace(thesis_settings("minibot", learning_period=period, eval_every=0))
     st = replace(st, task=replace(st.task, episode_duration=min(15.0, period)))
-    seeds = list(range(n_runs))
+    task = _LearnTask(st)
+    cands = [Candidate((float(s),), 0, 0, s) for s in range(n_runs)]
+    _warm()
     w0 = time.perf_counter()
-    serial = [_learn(st, s) for s in seeds]
+    serial = SerialEngine().evaluate(task, cands)
     serial_wall = time.perf_counter() - w0
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
-        client.submit(_learn, replace(st, learning_period=0.5), 99).result()  # warm the workers
+    with DaskEngine(workers=2) as engine:
+        engine.client.run(_warm)  # both workers, not just the first to answer
         w0 = time.perf_counter()
-        par = client.gather([client.submit(_learn, st, s, pure=False) for s in seeds])
+        par = engine.evaluate(task, cands)
         dask_wall = time.perf_counter() - w0
-    for (a, _), (b, _) in zip(serial, par, strict=True):
-        if not np.array_equal(a, b):
-            raise AssertionError("serial and Dask runs differ")
+    identical = all(
+        a.metrics["table_sha256"] == b.metrics["table_sha256"] and a.fitness == b.fitness
+        for a, b in zip(serial, par, strict=True)
+    )
+    if not identical:
+        raise AssertionError("serial and Dask runs differ")
     return {
         "qlearning_serial_wall_s": serial_wall,
         "qlearning_dask2_wall_s": dask_wall,
         "qlearning_speedup_dask_2": serial_wall / dask_wall,
         "qlearning_runs": float(n_runs),
         "qlearning_simulated_s_per_run": period,
+        "qlearning_engines_identical": float(identical),
     }
 
 
@@ -87,7 +112,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     a = ap.parse_args()
     figures = env_throughput(150 if a.quick else 1500)
-    figures.update(dask_speedup(4, 8.0 if a.quick else 60.0))
+    figures.update(dask_speedup(6, 15.0) if a.quick else dask_speedup(8, 60.0))
     figures["load_avg_1min"] = os.getloadavg()[0]
     for k, v in figures.items():
         print(f"BENCH {k} {v:.4g}")

@@ -27,22 +27,38 @@ def _positive(text: str) -> float:
 
 
 def _reproduce_args(ap: argparse.ArgumentParser) -> None:
+    from cosim.learning.evaluation import add_engine_arguments
+
     ap.add_argument("--out", type=Path, required=False)
     ap.add_argument("--short", action="store_true", help="CI mode (seconds of learning)")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
-    ap.add_argument("--workers", type=int, default=2, help="Dask workers (0: serial)")
     ap.add_argument("--budget", type=_positive, default=None, help="wall s per run and session")
     ap.add_argument("--period", type=_positive, default=None, help="learning period, s")
+    add_engine_arguments(ap, default="dask")
 
 
 def reproduce_cli(run, description: str, argv: list[str] | None = None) -> None:
-    """Command line of the ``examples/7x_qlearning_*.py`` reproductions."""
-    ap = argparse.ArgumentParser(description=description)
+    """Command line of the ``examples/7x_qlearning_*.py`` reproductions.
+
+    The seeds run on the evaluation engine (``--engine dask`` by default: a 2-worker
+    ``LocalCluster``, or ``--scheduler ADDR``); ``--workers 0`` is kept as a spelling of
+    ``--engine serial``.
+    """
+    import loco_io
+    from cosim.learning.evaluation import engine_from_args
+
+    ap = loco_io.ArgumentParser(description=description)
     _reproduce_args(ap)
     a = ap.parse_args(argv)
+    if a.workers == 0:
+        a.engine, a.workers = "serial", None
+    if any(s < 0 for s in a.seeds):
+        ap.error(f"--seeds must be >= 0, got {a.seeds}")
+    engine = engine_from_args(ap, a, progress=True)
     out = a.out or Path("out") / run.__module__
-    s = run(out, short=a.short, seeds=tuple(a.seeds), workers=a.workers, budget_s=a.budget,
-            learning_period=a.period)
+    with engine:
+        s = run(out, short=a.short, seeds=tuple(a.seeds), budget_s=a.budget,
+                learning_period=a.period, engine=engine)
     print(json.dumps({k: v for k, v in s.items() if k != "runs"}, indent=2, default=str))
 
 

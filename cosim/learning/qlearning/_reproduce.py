@@ -1,25 +1,38 @@
 """Thesis chapter 6 reproductions: several seeds in parallel, greedy evaluation, comparisons.
 
 Each (configuration, seed) is one :class:`QLearningRun` in its own folder, so a killed
-reproduction resumes where its checkpoints are. Runs go to a Dask ``LocalCluster`` (one
-process per worker) or run serially with ``workers=0``.
+reproduction resumes where its checkpoints are. The runs are tasks of the evaluation engine
+(:mod:`cosim.learning.evaluation`): :class:`QLearningSeedTask` turns a candidate (its ``index`` is
+the seed) into one learning run, so the seeds run serially, in local processes or on Dask (a
+``LocalCluster`` or a running scheduler; the output folder must then be on storage every worker
+sees). A lost worker's run is rescheduled and resumes from its last checkpoint. The evolved
+sinusoidal gait it is compared with is evolved on the same engine, with the compiled controller
+on the same plant (friction and contact settings of the learning task).
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from cosim.learning.evaluation.records import TaskResult
 from cosim.learning.qlearning._analysis import oscillation_table, phase_differences
 from cosim.learning.qlearning._learn import LearningSettings, QLearningRun, thesis_settings
 from loco_io import write_bytes as atomic_write_bytes
 from loco_io import write_json as dump_json
 
-__all__ = ["THESIS_CHAPTER6", "THESIS_SINE_CM_S", "learn_one", "reproduce", "sine_gait_speed"]
+__all__ = [
+    "THESIS_CHAPTER6",
+    "THESIS_SINE_CM_S",
+    "QLearningSeedTask",
+    "learn_one",
+    "reproduce",
+    "sine_gait_speed",
+]
 
 THESIS_SINE_CM_S = {"minibot": 3.41, "tripod": 3.10, "quadropod": 4.22, "ybot": 6.23}
 """Evolved sinusoidal gaits, thesis Table 3.11, cm/s."""
@@ -122,40 +135,78 @@ def _plot_eval(ev, names, path: Path, title: str) -> None:
     atomic_write_bytes(path, buf.getvalue())
 
 
-def sine_gait_speed(configuration: str, short: bool, seed: int = 0) -> dict:
-    """Speed of a sinusoidal gait (eq. 3.1) evolved on this plant (small GA/ES, 10 s crawls)."""
-    from cosim.learning.evolution import (
-        EvolutionSettings,
-        evolve,
-        genome_to_sine_gait,
-        sine_gait_space,
-    )
-    from multibody import SimulationDiverged, build_robot, load_morphology, run_gait
+@dataclass(frozen=True)
+class QLearningSeedTask:
+    """One Q-learning run as a task of the evaluation engine.
+
+    ``task(candidate)`` learns (or resumes) the run of seed ``candidate.index`` in
+    ``<out_dir>/seed<k>`` (:func:`learn_one`); its fitness is the final greedy evaluation's
+    speed (m/s) and its metrics the run's summary.
+
+    Parameters
+    ----------
+    settings : LearningSettings
+        The learning settings (thesis defaults: :func:`thesis_settings`).
+    out_dir : str
+        Parent folder of the per-seed folders (shared storage for remote workers).
+    budget_s : float, optional
+        Wall-clock budget of each run in this call, s.
+    """
+
+    settings: LearningSettings
+    out_dir: str
+    budget_s: float | None = None
+
+    def __call__(self, candidate) -> TaskResult:
+        seed = int(candidate.index)
+        s = learn_one(self.settings, seed, str(Path(self.out_dir) / f"seed{seed}"), self.budget_s)
+        return TaskResult(s["final_eval"]["speed_cm_s"] / 100.0, s)
+
+
+def seed_candidates(seeds: tuple[int, ...]) -> list:
+    """One engine candidate per seed (``index`` = seed; no parameters to vary)."""
+    from cosim.learning.evaluation import Candidate
+
+    return [Candidate((float(s),), 0, 0, int(s)) for s in seeds]
+
+
+def sine_gait_speed(
+    configuration: str,
+    short: bool,
+    seed: int = 0,
+    engine=None,
+    cof: float = 0.8,
+    contact: str = "default",
+    checkpoint: str | Path | None = None,
+    population: int | None = None,
+    generations: int | None = None,
+) -> dict:
+    """Speed of a sinusoidal gait (eq. 3.1) evolved on the learning task's plant.
+
+    The compiled sinusoidal controller (:class:`~cosim.learning.evaluation.GaitTask`) is evolved
+    with the GA/ES hybrid on ``engine`` (serial when None): 10 s crawls, population 50 and 10
+    generations in full mode (the thesis's simulation setting is population 50; its generation
+    count is lost, (R)); 3 candidates of 2 s in short mode.
+    """
+    from cosim.learning.evaluation import GaitSpec, GaitTask
+    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
 
     duration = 2.0 if short else 10.0
-    es = (
-        EvolutionSettings(population=3, elites=1, generations=1, seed=seed)
-        if short
-        else EvolutionSettings(population=6, elites=1, generations=2, seed=seed)
+    pop = population or (3 if short else 50)
+    gens = generations or (1 if short else 10)
+    es = EvolutionSettings(population=pop, elites=1 if short else 2, generations=gens, seed=seed)
+    task = GaitTask.build(
+        GaitSpec(configuration, "sinusoidal", duration, cof, contact_corners=contact)
     )
-    sim = build_robot(load_morphology(configuration))
-    space = sine_gait_space(sim.joint_names)
-
-    def fitness(g) -> float:
-        try:
-            r = run_gait(sim, genome_to_sine_gait(g, sim.n_joints), duration)
-        except SimulationDiverged:
-            return 0.0
-        return r.distance if r.upright else 0.0
-
-    res = evolve(fitness, space, es)
+    space = GeneSpace(task.names, task.lower, task.upper)
+    res = evolve(task, space, es, checkpoint, engine=engine)
     return {
         "evaluations": res.evaluations,
         "population": es.population,
         "generations": es.generations,
         "crawl_s": duration,
         "speed_cm_s": 100 * res.best_fitness / duration,
-        "genome": dict(zip(space.names, np.asarray(res.best_genome).tolist(), strict=True)),
+        "genome": dict(zip(task.names, np.asarray(res.best_genome).tolist(), strict=True)),
     }
 
 
@@ -167,6 +218,8 @@ def reproduce(
     workers: int = 2,
     budget_s: float | None = None,
     learning_period: float | None = None,
+    engine=None,
+    scheduler: str | None = None,
 ) -> dict:
     """Q-learning of a configuration with the thesis's settings, several seeds, and a comparison.
 
@@ -181,11 +234,17 @@ def reproduce(
     short : bool
         CI mode: 20 s learning periods, 5 s final evaluation, a tiny sine evolution.
     workers : int
-        Dask ``LocalCluster`` workers (processes); 0 runs serially here.
+        Workers of the engine (``LocalCluster`` or process pool); 0 runs serially here.
     budget_s : float, optional
         Wall-clock budget per run this session, s (the run resumes next time).
     learning_period : float, optional
         Overrides the thesis's learning period, s.
+    engine : str or Engine, optional
+        Evaluation engine: a name (``"serial"``, ``"process"``, ``"dask"``; default ``"dask"``,
+        or ``"serial"`` when ``workers`` is 0) or an engine object (used, not closed).
+    scheduler : str, optional
+        Dask: a running scheduler (``tcp://host:port`` or a scheduler file) instead of a
+        ``LocalCluster``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -198,19 +257,33 @@ def reproduce(
         st = replace(st, learning_period=float(learning_period))
     if not short:
         st = replace(st, eval_every=50)
-    t0 = time.perf_counter()
-    args = [(st, s, str(out / f"seed{s}"), budget_s) for s in seeds]
-    if workers:
-        from dask.distributed import Client, LocalCluster
+    from contextlib import nullcontext
 
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
-            futures = [client.submit(learn_one, *a, pure=False) for a in args]
-            runs = client.gather(futures)
+    from cosim.learning.evaluation import Engine, make_engine
+
+    if isinstance(engine, Engine):
+        eng, owned = engine, nullcontext()
     else:
-        runs = [learn_one(*a) for a in args]
-    wall = time.perf_counter() - t0
-    sine = sine_gait_speed(configuration, short)
+        kind = engine or ("serial" if not workers and scheduler is None else "dask")
+        eng = make_engine(kind, None if kind == "serial" else (workers or None), scheduler)
+        owned = eng
+    t0 = time.perf_counter()
+    with owned:
+        records = eng.evaluate(
+            QLearningSeedTask(st, str(out), budget_s), seed_candidates(tuple(seeds)),
+            desc=f"Q-learning {configuration}",
+        )
+        failed = [r for r in records if r.failure]
+        if failed:
+            raise RuntimeError(
+                f"Q-learning run of seed {failed[0].index} failed: {failed[0].failure}"
+            )
+        runs = [dict(r.metrics) for r in records]
+        wall = time.perf_counter() - t0
+        sine = sine_gait_speed(
+            configuration, short, engine=eng, cof=st.task.cof, contact=st.task.contact,
+            checkpoint=out / "sine_evolution_checkpoint.json",
+        )
     learnt = [r["final_eval"]["forward_speed_cm_s"] for r in runs]
     sim_s = sum(r["this_session"]["simulated_s"] for r in runs)
     cpu_s = sum(r["this_session"]["cpu_s"] for r in runs)
@@ -219,6 +292,7 @@ def reproduce(
         "short": short,
         "seeds": list(seeds),
         "workers": workers,
+        "engine": eng.describe(),
         "counts": runs[0]["counts"],
         "thesis": THESIS_CHAPTER6.get(configuration),
         "learning_period_s": st.learning_period,
