@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
 from hardware.board.config import parse_addresses
 from hardware.client import BoardClient
 from hardware.errors import ConfigError, HardwareError
@@ -34,7 +35,6 @@ from identification import IdentificationError
 from identification.io import SweepData, write_sweeps_csv
 from loco_io import (
     LocoIOError,
-    accept_negative_values,
     check_output_file,
     clean_stale_temporaries,
     duration_argument,
@@ -138,10 +138,8 @@ def _unwrapped_seconds(times_us: Sequence[int], origin_us: int) -> np.ndarray:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the sweep recorder."""
-    parser = accept_negative_values(
-        argparse.ArgumentParser(
-            prog="python -m hardware.sweeps", description=__doc__.splitlines()[0]
-        )
+    parser = loco_io.ArgumentParser(
+        prog="python -m hardware.sweeps", description=__doc__.splitlines()[0]
     )
     parser.add_argument("port", help="serial device or pyserial URL of the board")
     parser.add_argument("--addresses", required=True, help="comma-separated servo addresses")

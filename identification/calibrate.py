@@ -17,13 +17,13 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import loco_io
 from identification.calibration.fit import CalibrationConfig, fit_calibration
 from identification.calibration.model import Calibration
 from identification.errors import IdentificationError
 from identification.io.sweeps import read_sweeps_csv
 from loco_io import (
     LocoIOError,
-    accept_negative_values,
     check_output_file,
     clean_stale_temporaries,
     integer_argument,
@@ -45,10 +45,8 @@ def _degree(text: str) -> int | None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the calibrate command."""
-    parser = accept_negative_values(
-        argparse.ArgumentParser(
-            prog="python -m identification.calibrate", description=__doc__.splitlines()[0]
-        )
+    parser = loco_io.ArgumentParser(
+        prog="python -m identification.calibrate", description=__doc__.splitlines()[0]
     )
     parser.add_argument("sweeps", type=Path, help="sweeps CSV (servo,direction,angle_deg,...)")
     parser.add_argument("-o", "--output", type=Path, default=Path("calibration.json"))

@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
+import loco_io
 from identification.calibration.model import Calibration
 from identification.errors import IdentificationError
 from identification.io.trace import read_trace_csv, write_table_csv
 from identification.kalman.trace_filter import MODELS, TraceFilterConfig, filter_trace
 from loco_io import (
     LocoIOError,
-    accept_negative_values,
     check_output_file,
     clean_stale_temporaries,
     number_argument,
@@ -37,10 +37,8 @@ from loco_io import (
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the filter command."""
-    parser = accept_negative_values(
-        argparse.ArgumentParser(
-            prog="python -m identification.filter", description=__doc__.splitlines()[0]
-        )
+    parser = loco_io.ArgumentParser(
+        prog="python -m identification.filter", description=__doc__.splitlines()[0]
     )
     parser.add_argument("trace", type=Path, help="trace CSV (time_s, reading[, servo])")
     parser.add_argument("--calibration", type=Path, required=True, help="calibration JSON")

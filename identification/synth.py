@@ -14,6 +14,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import loco_io
 from identification.errors import IdentificationError
 from identification.io.sweeps import write_sweeps_csv
 from identification.io.synth import (
@@ -25,7 +26,6 @@ from identification.io.synth import (
 from identification.io.trace import write_trace_csv
 from loco_io import (
     LocoIOError,
-    accept_negative_values,
     check_output_file,
     clean_stale_temporaries,
     duration_argument,
@@ -36,10 +36,8 @@ from loco_io import (
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the synth command."""
-    parser = accept_negative_values(
-        argparse.ArgumentParser(
-            prog="python -m identification.synth", description=__doc__.splitlines()[0]
-        )
+    parser = loco_io.ArgumentParser(
+        prog="python -m identification.synth", description=__doc__.splitlines()[0]
     )
     parser.add_argument("-o", "--output", type=Path, default=Path("sweeps.csv"))
     parser.add_argument("--trace", type=Path, default=None, help="also write a trace CSV")

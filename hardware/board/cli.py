@@ -13,13 +13,14 @@ import sys
 import threading
 from collections.abc import Sequence
 
+import loco_io
 from hardware.board.config import REPORTS, BoardConfig, parse_addresses
 from hardware.board.simulated import SimulatedBoard
 from hardware.errors import HardwareError
 from hardware.transport import PtyChannel, SocketServerChannel
 from identification import IdentificationError
 from identification.calibration import Calibration
-from loco_io import accept_negative_values, duration_argument, integer_argument, number_argument
+from loco_io import duration_argument, integer_argument, number_argument
 
 __all__ = ["USAGE", "build_parser", "main", "serve"]
 
@@ -45,7 +46,7 @@ def build_parser(
     default_addresses: str | None = "0,1,2,3,4,5",
 ) -> argparse.ArgumentParser:
     """The argument parser of a simulated board (also used by ``python -m cosim.board``)."""
-    parser = accept_negative_values(argparse.ArgumentParser(prog=prog, description=description))
+    parser = loco_io.ArgumentParser(prog=prog, description=description)
     parser.add_argument("--addresses", default=default_addresses, help="comma-separated addresses")
     parser.add_argument(
         "--socket",
