@@ -107,7 +107,7 @@ class GaitSpec:
     phase_settle : float
         Settling time before the phase analysis window, s (< ``duration``).
     tip_check : float
-        Interval of the tip-over check, s (a whole number of control steps): metrics
+        Interval of the tip-over check, s (rounded to whole control steps): metrics
         ``tipped`` and ``tipped_at_s`` (the first check at which the marker part was flipped,
         ``None`` if never), whatever the robot does afterwards.
     space : str
@@ -149,13 +149,14 @@ class GaitSpec:
                 raise EvaluationError(f"GaitSpec.{name} must be a finite number > 0, got {v!r}")
         if not self.max_rate > 0:
             raise EvaluationError(f"GaitSpec.max_rate must be > 0 rad/s, got {self.max_rate!r}")
-        for name in ("duration", "tip_check"):
-            n = getattr(self, name) / self.control_step
-            if not n >= 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
-                raise EvaluationError(
-                    f"GaitSpec.{name} ({getattr(self, name)} s) must be a whole number of "
-                    f"control steps ({self.control_step} s)"
-                )
+        n = self.duration / self.control_step
+        if abs(n - round(n)) > 1e-9 * max(1.0, n):
+            raise EvaluationError(
+                f"GaitSpec.duration ({self.duration} s) must be a whole number of control "
+                f"steps ({self.control_step} s)"
+            )
+        if not (isinstance(self.tip_check, int | float) and self.tip_check > 0):
+            raise EvaluationError(f"GaitSpec.tip_check must be > 0 s, got {self.tip_check!r}")
         if not (math.isfinite(self.start_spread) and 0 <= self.start_spread <= math.pi):
             raise EvaluationError(
                 f"GaitSpec.start_spread must be in [0, pi] rad, got {self.start_spread!r}"
@@ -173,8 +174,8 @@ class GaitSpec:
 
     @property
     def tip_every(self) -> int:
-        """Control steps between tip-over checks."""
-        return int(round(self.tip_check / self.control_step))
+        """Control steps between tip-over checks (``tip_check`` rounded, at least 1)."""
+        return max(1, int(round(self.tip_check / self.control_step)))
 
     def sim_settings(self):
         """The :class:`multibody.SimSettings` of the robot."""

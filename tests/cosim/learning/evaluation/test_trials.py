@@ -111,4 +111,6 @@ def test_trial_spec_checks():
     with pytest.raises(EvaluationError, match="phase_settle"):
         GaitSpec(duration=1.0, phase_metrics=True, phase_settle=1.0)
     with pytest.raises(EvaluationError, match="tip_check"):
-        GaitSpec(tip_check=0.015)
+        GaitSpec(tip_check=0.0)
+    assert GaitSpec(control_step=0.03, duration=0.3).tip_every == 3  # 0.1 s rounded
+    assert GaitSpec(tip_check=0.001).tip_every == 1
