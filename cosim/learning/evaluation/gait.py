@@ -359,6 +359,8 @@ class GaitTask:
             n = len(self.modules)
             q0 = candidate.stream(STREAM_START).uniform(-spec.start_spread, spec.start_spread, n)
         sim.reset(q0)
+        if q0 is not None:
+            q0 = np.array(sim.commanded_angles(), dtype=float)  # as clipped by the robot
         p0 = sim.marker_pose()[1]
         inst = controller.make_instance(full, ServoLimits(max_rate=spec.max_rate), q0)
         if controller.kind == "cpg":  # random initial phases, as the paper's trials (R)

@@ -56,6 +56,10 @@ def test_start_spread_trials_are_seeded_and_vary():
     # the start angles are the candidate's stream 0 (uniform in +-spread), nothing else
     want = Candidate(WALK, run_seed=3, trial=1).stream(0).uniform(-0.4, 0.4, 2)
     assert starts[1] == want.tolist()
+    # a spread beyond the servo range: the start angles are the clipped ones
+    wide = GaitTask.build(GaitSpec(morphology="minibot", duration=0.1, start_spread=3.0))
+    got = SerialEngine().evaluate(wide, trials)
+    assert all(abs(v) <= math.pi / 2 + 1e-12 for r in got for v in r.metrics["start_angles_rad"])
     # without a spread: no draw, the built pose
     plain = GaitTask.build(GaitSpec(morphology="minibot", duration=0.3))
     r = SerialEngine().evaluate(plain, trials[:2])
