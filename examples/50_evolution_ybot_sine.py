@@ -22,21 +22,12 @@ Run: python examples/50_evolution_ybot_sine.py [--short] [--out DIR] [--engine d
 
 from __future__ import annotations
 
-import argparse
-import json
 from pathlib import Path
 
-from _common import _plain, save_evolution_history, save_json
+from _common import cli, save_evolution_history, save_json
 
-import loco_io
 from cosim.learning import EvolutionSettings, evolve
-from cosim.learning.evaluation import (
-    GaitSpec,
-    GaitTask,
-    SerialEngine,
-    add_engine_arguments,
-    engine_from_args,
-)
+from cosim.learning.evaluation import GaitSpec, GaitTask, SerialEngine
 from cosim.learning.evolution import GeneSpace
 
 THESIS_YBOT_SINE_CM_S = 6.23  # thesis Table 3.11
@@ -104,22 +95,5 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
     return summary
 
 
-def main() -> None:
-    """Command line: ``--out DIR``, ``--short`` and the engine flags."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("out") / Path(__file__).stem)
-    ap.add_argument("--short", action="store_true", help="short run (used by the tests)")
-    add_engine_arguments(ap)
-    args = ap.parse_args()
-    engine = engine_from_args(ap, args, progress=False)
-    loco_io.clean_stale_temporaries(args.out)
-    with engine:
-        summary = run(args.out, short=args.short, engine=engine)
-    print(json.dumps(summary, indent=2, default=_plain))
-
-
 if __name__ == "__main__":
-    main()
+    cli(run, __doc__.splitlines()[0], engine=True)

@@ -14,6 +14,6 @@ def test_example50_short_on_two_processes_equals_serial(tmp_path, load_example):
     assert parallel["history"] == serial["history"]
     assert parallel["best_genome"] == serial["best_genome"]
     assert len(serial["best_genome"]) == 13 and "f" in serial["best_genome"]
-    assert "ProcessEngine" in parallel["engine"] or "process" in parallel["engine"].lower()
+    assert parallel["engine"].startswith("process engine, 2 worker")
     for f in ("evolution.png", "evolution_history.csv", "evolution.json"):
         assert (tmp_path / "process" / f).stat().st_size > 100
