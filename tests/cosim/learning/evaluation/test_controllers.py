@@ -15,6 +15,7 @@ from cosim.learning.evaluation import (
     SerialEngine,
     candidates_of,
     controller_kinds,
+    make_space,
 )
 from multibody import load_morphology
 
@@ -67,9 +68,7 @@ def test_cpg_sizes_follow_the_connection_graph():
 
 
 def test_cpg_initial_phases_are_the_candidates_own(dask_engine):
-    spec = GaitSpec(
-        morphology="yamor_tripod", controller="cpg", space="paper_tripod", duration=0.3
-    )
+    spec = GaitSpec(morphology="yamor_tripod", controller="cpg", space="paper_tripod", duration=0.3)
     task = GaitTask.build(spec)
     z = (0.5, 1.0, 0.6, 2.0, 2.5, 3.0)
     cands = [Candidate(z, run_seed=4, trial=k) for k in range(3)]
@@ -97,3 +96,28 @@ def test_out_of_space_candidate_is_an_error_record():
     )
     rec = SerialEngine().evaluate(task, [Candidate((0.9, 0.5))])[0]
     assert rec.failure_kind == "error" and "R = [0.9] outside [0, 0.6]" in rec.failure
+
+
+def test_cpg_snake_locks_on_the_space_lag():
+    """Space -> CPG -> robot -> phase metrics: the joints follow the CPG's 0.8 rad lag."""
+    spec = GaitSpec(
+        morphology="yamor_snake",
+        controller="cpg",
+        duration=4.0,
+        phase_metrics=True,
+        phase_settle=1.5,
+    )
+    task = GaitTask.build(spec)
+    controller = spec.make_controller(task.modules, task.edges)
+    full = make_space("paper_snake", controller).expand([0.5, 0.8])
+    omega = [k for k, n in enumerate(task.full_names) if n.startswith("omega")]
+    full[omega] = 2 * math.pi  # 1 Hz: 2.5 periods in the window (the paper's 0.3 Hz needs 7 s)
+    rec = SerialEngine().evaluate(task, [Candidate(tuple(full))])[0]
+    assert rec.ok, rec.failure
+    phase = rec.metrics["phase"]
+    assert phase["frequency_hz"] == pytest.approx(1.0, abs=0.03)
+    for k in range(1, 5):
+        pair = phase["pairs"][f"m{k}-m{k + 1}"]
+        # the servos under contact load lag each joint a little differently (<= 0.35 rad)
+        assert pair["mean_rad"] == pytest.approx(0.8, abs=0.35), pair
+        assert pair["sd_rad"] < 0.2
