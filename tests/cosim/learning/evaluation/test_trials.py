@@ -118,3 +118,11 @@ def test_trial_spec_checks():
         GaitSpec(tip_check=0.0)
     assert GaitSpec(control_step=0.03, duration=0.3).tip_every == 3  # 0.1 s rounded
     assert GaitSpec(tip_check=0.001).tip_every == 1
+
+
+def test_candidate_sub_streams_are_deterministic_and_independent():
+    c = Candidate((0.0,), run_seed=7, generation=1, index=2, trial=3)
+    a, b = c.stream(0).random(4), c.stream(1).random(4)
+    assert np.array_equal(a, Candidate((1.0,), 7, 1, 2, 3).stream(0).random(4))  # not params
+    assert not np.array_equal(a, b) and not np.array_equal(a, c.rng().random(4))
+    assert not np.array_equal(a, Candidate((0.0,), 7, 1, 2, 4).stream(0).random(4))  # trial
