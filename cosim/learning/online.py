@@ -15,6 +15,16 @@ paper's tol_Brent 0.05 and tol_Powell 0.02 become scipy's ``xtol`` on the parame
 stopped run given the same log replays the logged evaluations (Powell's path is deterministic)
 and continues where it stopped, with the robot starting from rest at the first new evaluation
 (its first upload and settle time cover that start).
+
+Any CPG robot: the robot's CPG is the morphology's connection graph (loops closed by the
+space) and the searched vector is the space's. A *space* is any object with ``names``,
+``bounds`` ((k, 2) array, units of the parameters), ``scale(z)`` / ``unscale(x)`` between the
+parameters and [0, 1]^k, ``coupling_graph(nodes, edges)`` (the :class:`oscillators.CouplingGraph`
+on the morphology's modules) and ``network_parameters(network, x)`` (the
+:class:`oscillators.CpgNetwork` parameter vector of ``x``), plus ``meta()`` (a JSON-ready
+description for the logs): :class:`SnakeParameters` (the paper's snake) and
+:class:`cosim.learning.online_tasks.LayoutSpace` (any ``SPACES`` entry of
+:mod:`cosim.learning.evaluation`: ``paper_tripod``, ``paper_quadruped``, ...).
 """
 
 from __future__ import annotations
@@ -27,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 import loco_io
-from oscillators import CpgNetwork, chain
+from oscillators import CouplingGraph, CpgNetwork, from_connection_graph
 
 from ..adapters import RobotPlant, distributed_cpg
 from ..errors import EvolutionError
@@ -36,11 +46,61 @@ from ..master import Master
 from ..metrics import Speed
 from ..result import dump_json
 
-__all__ = ["OnlineResult", "OnlineRobot", "SnakeParameters", "grid_search", "powell_online"]
+__all__ = [
+    "BoxSpace",
+    "OnlineResult",
+    "OnlineRobot",
+    "SnakeParameters",
+    "grid_search",
+    "powell_online",
+]
+
+
+class BoxSpace:
+    """Mixin of the online spaces: ``bounds`` ((k, 2)) and the scaling to [0, 1]^k."""
+
+    names: tuple[str, ...] = ()
+
+    @property
+    def bounds(self) -> np.ndarray:  # pragma: no cover - provided by the subclasses
+        """(k, 2) lower and upper bounds (units of the parameters)."""
+        raise NotImplementedError
+
+    @property
+    def size(self) -> int:
+        """Number of searched parameters."""
+        return len(self.names)
+
+    def scale(self, z: np.ndarray) -> np.ndarray:
+        """Parameters from coordinates in [0, 1]^k (clipped)."""
+        b = self.bounds
+        return b[:, 0] + np.clip(np.asarray(z, dtype=float), 0.0, 1.0) * (b[:, 1] - b[:, 0])
+
+    def unscale(self, x: np.ndarray) -> np.ndarray:
+        """Coordinates in [0, 1]^k of parameters ``x``."""
+        b = self.bounds
+        return (np.asarray(x, dtype=float) - b[:, 0]) / (b[:, 1] - b[:, 0])
+
+    def check(self, x: Sequence[float], where: str) -> np.ndarray:
+        """``x`` as an array of the space's size within its bounds, else :class:`EvolutionError`."""
+        arr = np.asarray(x, dtype=float).reshape(-1)
+        b = self.bounds
+        if arr.size != len(b):
+            raise EvolutionError(
+                f"{where}: expected {len(b)} values ({', '.join(self.names)}), got {arr.size}"
+            )
+        bad = [
+            f"{n} = {v:g} not in [{lo:g}, {hi:g}]"
+            for n, v, (lo, hi) in zip(self.names, arr, b, strict=True)
+            if not (np.isfinite(v) and lo - 1e-12 <= v <= hi + 1e-12)
+        ]
+        if bad:
+            raise EvolutionError(f"{where}: {'; '.join(bad)}")
+        return arr
 
 
 @dataclass(frozen=True)
-class SnakeParameters:
+class SnakeParameters(BoxSpace):
     """The paper's snake search space: a shared amplitude and a shared phase lag.
 
     Parameters
@@ -61,35 +121,53 @@ class SnakeParameters:
     amplitude_bounds: tuple[float, float] = (0.0, 0.6)
     lag_bounds: tuple[float, float] = (0.0, math.pi)
 
+    names = ("amplitude", "lag")
+
     @property
     def bounds(self) -> np.ndarray:
         """(2, 2) bounds of (R, varphi)."""
         return np.array([self.amplitude_bounds, self.lag_bounds], dtype=float)
 
-    def scale(self, z: np.ndarray) -> np.ndarray:
-        """Parameters (R, varphi) from coordinates in [0, 1]^2 (clipped)."""
-        b = self.bounds
-        return b[:, 0] + np.clip(z, 0.0, 1.0) * (b[:, 1] - b[:, 0])
+    def coupling_graph(self, nodes: Sequence[str], edges: Sequence[tuple[str, str]]):
+        """The modules' chain of couplings (weight ``weight``); a loop is refused."""
+        if len(edges) != len(nodes) - 1:
+            raise EvolutionError(
+                f"SnakeParameters shares one phase lag over every coupling, which needs a tree "
+                f"of modules; this morphology's {len(nodes)} modules have {len(edges)} "
+                "couplings (a loop): use a search space of cosim.learning.evaluation.SPACES"
+            )
+        return from_connection_graph(nodes, edges, self.weight, 0.0)
 
-    def unscale(self, x: np.ndarray) -> np.ndarray:
-        """Coordinates in [0, 1]^2 of parameters (R, varphi)."""
-        b = self.bounds
-        return (np.asarray(x, dtype=float) - b[:, 0]) / (b[:, 1] - b[:, 0])
+    def network_parameters(self, network: CpgNetwork, x: Sequence[float]) -> np.ndarray:
+        """CPG parameter vector of ``x = (R, varphi)`` (rad): one R, one lag on every coupling."""
+        amplitude, lag = float(x[0]), float(x[1])
+        return network.parameters(
+            omega=self.omega,
+            amplitude=amplitude,
+            offset=self.offset,
+            biases=[lag] * len(network.graph.couplings),
+        )
+
+    def meta(self) -> dict:
+        """JSON-ready description (for the logs)."""
+        return {"space": "snake", "bounds": self.bounds.tolist(), "omega": self.omega}
 
 
 class OnlineRobot:
-    """A robot driven by a distributed CPG chain whose parameters change while it moves.
+    """A robot driven by a distributed CPG whose parameters change while it moves.
 
-    One oscillator component per module, coupled over links, feeding the Exudyn plant, all
-    stepped by a :class:`cosim.Master` (so the links' period, delay and loss apply while the
-    robot moves); the speed of a window is the master's :class:`cosim.metrics.Speed`.
+    One oscillator component per module, coupled over links along the morphology's connection
+    graph (loops closed by the space), feeding the Exudyn plant, all stepped by a
+    :class:`cosim.Master` (so the links' period, delay and loss apply while the robot moves);
+    the speed of a window is the master's :class:`cosim.metrics.Speed`. The robot starts at
+    rest (every amplitude and offset 0), its oscillators at the phases of ``x0``.
 
     Parameters
     ----------
     morphology : str or multibody.Morphology
-        The body (the paper: the YaMoR snake).
-    space : SnakeParameters
-        Frequency, coupling, offset and bounds.
+        The body (the paper: the YaMoR snake, tripod and quadruped).
+    space : online space, optional
+        The searched parameters (see the module docstring); default :class:`SnakeParameters`.
     dt : float
         Control step of the CPG and set-point interval of the body (s).
     upload_s, settle_s, window_s : float
@@ -99,17 +177,23 @@ class OnlineRobot:
         corner (``corners="all"``): the snake's modules tip far enough onto their sides for
         those corners to touch. The divergence limits are tightened to 2 m/s and 60 rad/s
         (a crawling module moves below 1 m/s and 15 rad/s), so a numerical glitch is caught
-        and the interval solved again (see ``docs/notes/cosim-online.md``).
+        and the interval solved again (see ``docs/notes/cosim-learning.md``).
     link : cosim.LinkSettings, optional
         Settings of every link between the modules' oscillators (default: direct).
     seed : int
         Master seed (the links' random generators).
+    x0 : array, optional
+        Initial CPG state (``5 N``, see :meth:`oscillators.CpgNetwork.initial_state`);
+        default all zero. Amplitudes and offsets should start at 0 (the robot at rest).
+    omega : float, optional
+        Override the space's frequency of every oscillator (rad/s), e.g. for a speed
+        against frequency sweep.
     """
 
     def __init__(
         self,
         morphology="yamor_snake",
-        space: SnakeParameters | None = None,
+        space=None,
         dt: float = 0.01,
         upload_s: float = 8.0,
         settle_s: float = 7.0,
@@ -117,6 +201,8 @@ class OnlineRobot:
         settings=None,
         link: LinkSettings | None = None,
         seed: int = 0,
+        x0: np.ndarray | None = None,
+        omega: float | None = None,
     ) -> None:
         from multibody import ContactSettings, SimSettings
 
@@ -125,7 +211,10 @@ class OnlineRobot:
                 f"OnlineRobot needs upload_s, settle_s >= 0 and window_s, dt > 0 (s); got "
                 f"{upload_s}, {settle_s}, {window_s}, {dt}"
             )
+        if omega is not None and not (math.isfinite(omega) and omega >= 0):
+            raise EvolutionError(f"OnlineRobot: omega must be finite and >= 0 rad/s, got {omega}")
         self.space = space or SnakeParameters()
+        self.omega = None if omega is None else float(omega)
         if settings is None:
             settings = SimSettings(
                 contact=ContactSettings(corners="all"), max_speed=2.0, max_angular_speed=60.0
@@ -133,10 +222,14 @@ class OnlineRobot:
         plant = RobotPlant("plant", morphology, settings, dt)
         n = plant.sim.n_joints
         self.n_joints = n
-        self.net = CpgNetwork(chain(n, self.space.weight, 0.0))
+        nodes, edges = plant.sim.morphology.connection_graph()
+        self.graph: CouplingGraph = self.space.coupling_graph(nodes, edges)
+        if self.graph.nodes != tuple(nodes):  # pragma: no cover - a space's contract
+            raise EvolutionError(f"the space's graph has nodes {self.graph.nodes}, not {nodes}")
+        self.net = CpgNetwork(self.graph)
         self.dt, self.upload_s, self.settle_s, self.window_s = dt, upload_s, settle_s, window_s
-        self.p = self.parameters(np.array([0.0, 0.0]))
-        x0 = self.net.initial_state(phi=0.0, r=0.0)
+        self.p = self._at_rest(self.parameters(self.space.bounds[:, 0]))
+        x0 = self.net.initial_state(phi=0.0, r=0.0) if x0 is None else self.net.check_state(x0)
         self.cpg = distributed_cpg(self.net, self.p, x0, link=link, step=dt)
         m = Master(tick=0.001, seed=seed)
         self.cpg.add_to(m)
@@ -146,6 +239,11 @@ class OnlineRobot:
         m.initialize()
         self.master = m
         self.plant = plant
+
+    def _at_rest(self, p: np.ndarray) -> np.ndarray:
+        out = p.copy()
+        out[self.n_joints : 3 * self.n_joints] = 0.0  # amplitudes and offsets
+        return out
 
     @property
     def sim(self):
@@ -158,14 +256,11 @@ class OnlineRobot:
         return self.master.now * self.master.tick
 
     def parameters(self, x: np.ndarray) -> np.ndarray:
-        """CPG parameter vector of (R, varphi) (rad)."""
-        amplitude, lag = float(x[0]), float(x[1])
-        return self.net.parameters(
-            omega=self.space.omega,
-            amplitude=amplitude,
-            offset=self.space.offset,
-            biases=[lag] * (self.n_joints - 1),
-        )
+        """CPG network parameter vector of the space's vector ``x`` (units of the space)."""
+        p = np.asarray(self.space.network_parameters(self.net, x), dtype=float).copy()
+        if self.omega is not None:
+            p[: self.n_joints] = self.omega
+        return p
 
     def run(self, duration: float) -> None:
         """Keep the robot moving for ``duration`` s with the current parameters."""
@@ -176,7 +271,7 @@ class OnlineRobot:
         return self.plant.y["position"][:2].copy()
 
     def evaluate(self, x: np.ndarray) -> float:
-        """Upload ``x = (R, varphi)``, settle, measure; return the speed (m/s)."""
+        """Upload ``x`` (the old gait runs on), settle, measure; return the speed (m/s)."""
         self.run(self.upload_s)  # the old gait runs while the new parameters travel
         self.p = self.parameters(x)
         self.cpg.set_parameters(self.net, self.p)
@@ -193,29 +288,47 @@ class OnlineResult:
     Attributes
     ----------
     best : ndarray
-        Best (R, varphi) (rad).
+        Best measured parameters (units of the space; the snake: (R, varphi) in rad).
     best_speed : float
-        Its speed (m/s).
+        Its speed (m/s), the largest of every evaluation (the paper's v_maxval).
     evaluations : list of dict
-        Every evaluation in order: ``amplitude``, ``lag`` (rad), ``speed`` (m/s),
-        ``time_s`` (robot time at the end of it), ``replayed`` (from the log).
+        Every evaluation in order: ``x`` (the parameters), one key per parameter name (the
+        snake: ``amplitude``, ``lag``, rad), ``speed`` (m/s), ``time_s`` (robot time at the
+        end of it), ``replayed`` (from the log).
     converged : bool
         Powell stopped on its tolerances (False: evaluation budget exhausted).
+    names : tuple of str
+        The parameters' names.
+    final : ndarray, optional
+        Powell's final point (where it converged or stopped); the grid: the best point.
+    final_speed : float
+        Powell's value at ``final`` (the paper's v_final), m/s.
+    iterations : list of int
+        Number of evaluations at the end of each Powell iteration (the paper's dashed lines).
     """
 
     best: np.ndarray
     best_speed: float
     evaluations: list[dict] = field(default_factory=list)
     converged: bool = True
+    names: tuple[str, ...] = ("amplitude", "lag")
+    final: np.ndarray | None = None
+    final_speed: float = float("nan")
+    iterations: list[int] = field(default_factory=list)
 
 
 class _Log:
-    """Evaluation log with replay: the logged evaluations are returned without simulating."""
+    """Evaluation log with replay: the logged evaluations are returned without simulating.
 
-    def __init__(self, path: Path | None, kind: str, meta: dict) -> None:
-        self.path, self.kind, self.meta = path, kind, meta
+    A resumed run's robot starts from rest at its first new evaluation; its robot times are
+    continued from the last logged one.
+    """
+
+    def __init__(self, path: Path | None, kind: str, meta: dict, names: Sequence[str]) -> None:
+        self.path, self.kind, self.meta, self.names = path, kind, meta, tuple(names)
         self.entries: list[dict] = []
         self.replay: list[dict] = []
+        self.offset: float | None = None
         if path is not None:
             loco_io.clean_stale_temporaries(path.parent)
         if path is not None and path.exists():
@@ -227,30 +340,40 @@ class _Log:
                 )
             self.replay = list(data["evaluations"])
 
-    def __call__(self, robot: OnlineRobot, x: np.ndarray) -> float:
+    def _x(self, e: dict) -> list[float]:
+        return e["x"] if "x" in e else [e[n] for n in self.names]
+
+    def __call__(self, robot, x: np.ndarray) -> float:
+        x = np.asarray(x, dtype=float)
         if self.replay:
             e = self.replay.pop(0)
-            if not np.allclose([e["amplitude"], e["lag"]], x, rtol=0, atol=1e-12):
+            if not np.allclose(self._x(e), x, rtol=0, atol=1e-12):
                 raise EvolutionError(
                     f"{self.path}: the run asks for {x.tolist()} where the log has "
-                    f"({e['amplitude']}, {e['lag']}); it was written by other settings"
+                    f"{self._x(e)}; it was written by other settings"
                 )
             self.entries.append({**e, "replayed": True})
             return float(e["speed"])
-        speed = robot.evaluate(x)
-        self.entries.append(
-            {
-                "amplitude": float(x[0]),
-                "lag": float(x[1]),
-                "speed": speed,
-                "time_s": robot.time,
-                "replayed": False,
-            }
-        )
+        t0 = robot.time
+        speed = float(robot.evaluate(x))
+        if self.offset is None:  # robot time of a resumed run goes on from the log's
+            self.offset = self.entries[-1]["time_s"] - t0 if self.entries else 0.0
+        entry = {"x": [float(v) for v in x]}
+        entry.update({n: float(v) for n, v in zip(self.names, x, strict=True)})
+        entry.update({"speed": speed, "time_s": self.offset + robot.time, "replayed": False})
+        self.entries.append(entry)
         if self.path is not None:
             rows = [{k: v for k, v in e.items() if k != "replayed"} for e in self.entries]
             dump_json(self.path, {"kind": self.kind, "meta": self.meta, "evaluations": rows})
         return speed
+
+
+def _meta(robot) -> dict:
+    space = robot.space
+    meta = space.meta() if hasattr(space, "meta") else {"bounds": space.bounds.tolist()}
+    if getattr(robot, "omega", None) is not None:
+        meta = {**meta, "omega": robot.omega}
+    return {**meta, "phases_s": [robot.upload_s, robot.settle_s, robot.window_s]}
 
 
 def powell_online(
@@ -262,19 +385,20 @@ def powell_online(
     log: str | Path | None = None,
     progress: Callable[[dict], None] | None = None,
 ) -> OnlineResult:
-    """Maximise the robot's speed over (R, varphi) with Powell's method, online.
+    """Maximise the robot's speed over its space with Powell's method, online.
 
     Parameters
     ----------
     robot : OnlineRobot
         The moving robot (never reset between evaluations).
-    start : (float, float)
-        Initial (R, varphi) (rad) (R: the paper's start is not given).
+    start : sequence of float
+        Initial parameters (units of the space; the snake's default (R, varphi) = (0.3,
+        pi/2) rad: the paper's start is not given).
     tol_brent, tol_powell : float
         Line-search tolerance on the [0, 1]-scaled parameters and relative tolerance on the
         speed (the paper: 0.05 and 0.02).
     max_evaluations : int
-        Budget of 23 s evaluations.
+        Budget of evaluations (23 s each with the paper's phases).
     log : path, optional
         JSON evaluation log, written after every evaluation and replayed on a restart.
     progress : callable, optional
@@ -283,15 +407,18 @@ def powell_online(
     from scipy.optimize import minimize
 
     space = robot.space
+    x_start = space.check(start, "powell_online start") if hasattr(space, "check") else start
+    if not (isinstance(max_evaluations, int) and max_evaluations >= 1):
+        raise EvolutionError(f"powell_online: max_evaluations must be >= 1, got {max_evaluations}")
+    names = tuple(getattr(space, "names", ("amplitude", "lag")))
     meta = {
-        "start": [float(v) for v in start],
+        "start": [float(v) for v in x_start],
         "tol_brent": tol_brent,
         "tol_powell": tol_powell,
-        "bounds": space.bounds.tolist(),
-        "omega": space.omega,
-        "phases_s": [robot.upload_s, robot.settle_s, robot.window_s],
+        **_meta(robot),
     }
-    rec = _Log(None if log is None else Path(log), "powell", meta)
+    rec = _Log(None if log is None else Path(log), "powell", meta, names)
+    iterations: list[int] = []
 
     def objective(z: np.ndarray) -> float:
         speed = rec(robot, space.scale(z))
@@ -299,15 +426,20 @@ def powell_online(
             progress(rec.entries[-1])
         return -speed
 
-    z0 = space.unscale(np.asarray(start, dtype=float))
+    z0 = space.unscale(np.asarray(x_start, dtype=float))
     res = minimize(
         objective,
         z0,
         method="Powell",
-        bounds=[(0.0, 1.0), (0.0, 1.0)],
+        bounds=[(0.0, 1.0)] * len(z0),
+        callback=lambda *_: iterations.append(len(rec.entries)),
         options={"xtol": tol_brent, "ftol": tol_powell, "maxfev": max_evaluations},
     )
-    return _result(rec.entries, bool(res.success))
+    out = _result(rec.entries, bool(res.success), names)
+    out.final = space.scale(res.x)
+    out.final_speed = float(-res.fun)
+    out.iterations = iterations
+    return out
 
 
 def grid_search(
@@ -316,24 +448,32 @@ def grid_search(
     log: str | Path | None = None,
     progress: Callable[[dict], None] | None = None,
 ) -> OnlineResult:
-    """The paper's systematic search: ``n x n`` (R, varphi) over the bounds, online, in order."""
+    """The paper's systematic search: ``n x n`` (R, varphi) over the bounds, online, in order.
+
+    Two-parameter spaces only (the snake). :func:`cosim.learning.online_tasks.grid_points`
+    gives the same points for the engine's from-rest grid.
+    """
     if n < 2:
         raise EvolutionError(f"grid_search needs n >= 2 points per axis, got {n}")
     space = robot.space
-    meta = {"n": n, "bounds": space.bounds.tolist(), "omega": space.omega}
-    rec = _Log(None if log is None else Path(log), "grid", meta)
+    names = tuple(getattr(space, "names", ("amplitude", "lag")))
+    if len(names) != 2:
+        raise EvolutionError(f"grid_search needs a 2-parameter space, got {names}")
+    meta = {"n": n, **_meta(robot)}
+    rec = _Log(None if log is None else Path(log), "grid", meta, names)
     for zr in np.linspace(0.0, 1.0, n):
         for zl in np.linspace(0.0, 1.0, n):
             rec(robot, space.scale(np.array([zr, zl])))
             if progress is not None:
                 progress(rec.entries[-1])
-    return _result(rec.entries, True)
+    return _result(rec.entries, True, names)
 
 
-def _result(entries: list[dict], converged: bool) -> OnlineResult:
+def _result(entries: list[dict], converged: bool, names: tuple[str, ...]) -> OnlineResult:
     best = max(entries, key=lambda e: e["speed"])
+    x = np.array(best["x"] if "x" in best else [best[k] for k in names], dtype=float)
     return OnlineResult(
-        np.array([best["amplitude"], best["lag"]]), float(best["speed"]), entries, converged
+        x, float(best["speed"]), entries, converged, names, x.copy(), float(best["speed"])
     )
 
 
