@@ -23,7 +23,7 @@ parameters and [0, 1]^k, ``coupling_graph(nodes, edges)`` (the :class:`oscillato
 on the morphology's modules) and ``network_parameters(network, x)`` (the
 :class:`oscillators.CpgNetwork` parameter vector of ``x``), plus ``meta()`` (a JSON-ready
 description for the logs): :class:`SnakeParameters` (the paper's snake) and
-:class:`cosim.learning.online_tasks.LayoutSpace` (any ``SPACES`` entry of
+:class:`LayoutSpace` (any ``SPACES`` entry of
 :mod:`cosim.learning.evaluation`: ``paper_tripod``, ``paper_quadruped``, ...).
 """
 
@@ -48,6 +48,7 @@ from ..result import dump_json
 
 __all__ = [
     "BoxSpace",
+    "LayoutSpace",
     "OnlineResult",
     "OnlineRobot",
     "SnakeParameters",
@@ -153,6 +154,67 @@ class SnakeParameters(BoxSpace):
         return {"space": "snake", "bounds": self.bounds.tolist(), "omega": self.omega}
 
 
+class LayoutSpace(BoxSpace):
+    """A search space of :data:`cosim.learning.evaluation.SPACES` as an online space.
+
+    The CPG is a :class:`oscillators.controllers.CpgController` on the morphology's
+    connection graph with its loops filled (:func:`oscillators.from_connection_graph`,
+    ``fill=True``); the space (``paper_snake``, ``paper_tripod``, ``paper_quadruped``, ...)
+    maps the searched vector onto the controller's full vector
+    (:meth:`~cosim.learning.evaluation.SearchSpace.expand`, which closes the loops) and
+    :func:`~cosim.learning.evaluation.cpg_network_parameters` onto the network vector the
+    distributed CPG takes.
+
+    Parameters
+    ----------
+    morphology : str
+        Built-in morphology name or file (``"yamor_tripod"``).
+    space : str
+        Registered space name (``"paper_tripod"``).
+    """
+
+    def __init__(self, morphology: str, space: str) -> None:
+        from multibody import load_morphology
+        from oscillators.controllers import CpgController
+
+        from .evaluation.spaces import make_space
+
+        self.morphology, self.space_name = str(morphology), str(space)
+        nodes, edges = load_morphology(self.morphology).connection_graph()
+        self.controller = CpgController(from_connection_graph(nodes, edges, fill=True))
+        self.search = make_space(self.space_name, self.controller, f"online space of {morphology}")
+        self.names = tuple(self.search.names)
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """(k, 2) bounds of the searched parameters."""
+        return np.column_stack(self.search.bounds())
+
+    def coupling_graph(self, nodes: Sequence[str], edges: Sequence[tuple[str, str]]):
+        """The controller's graph (the same modules as the robot's, loops filled)."""
+        if tuple(nodes) != self.controller.graph.nodes:
+            raise EvolutionError(
+                f"online space {self.space_name!r} was built on {self.morphology} "
+                f"({self.controller.graph.nodes}), not on a robot with modules {tuple(nodes)}"
+            )
+        return self.controller.graph
+
+    def network_parameters(self, network: CpgNetwork, x: Sequence[float]) -> np.ndarray:
+        """CPG network vector of the searched vector ``x``."""
+        from .evaluation.spaces import cpg_network_parameters
+
+        return cpg_network_parameters(self.controller, self.search.expand(np.asarray(x)))
+
+    def meta(self) -> dict:
+        """JSON-ready description (for the logs)."""
+        return {
+            "space": self.space_name,
+            "morphology": self.morphology,
+            "names": list(self.names),
+            "bounds": self.bounds.tolist(),
+        }
+
+
 class OnlineRobot:
     """A robot driven by a distributed CPG whose parameters change while it moves.
 
@@ -188,6 +250,8 @@ class OnlineRobot:
     omega : float, optional
         Override the space's frequency of every oscillator (rad/s), e.g. for a speed
         against frequency sweep.
+    rng : numpy.random.Generator, optional
+        Random initial phases, uniform in [0, 2 pi) (when ``x0`` is not given).
     """
 
     def __init__(
@@ -203,6 +267,7 @@ class OnlineRobot:
         seed: int = 0,
         x0: np.ndarray | None = None,
         omega: float | None = None,
+        rng: np.random.Generator | None = None,
     ) -> None:
         from multibody import ContactSettings, SimSettings
 
@@ -229,7 +294,10 @@ class OnlineRobot:
         self.net = CpgNetwork(self.graph)
         self.dt, self.upload_s, self.settle_s, self.window_s = dt, upload_s, settle_s, window_s
         self.p = self._at_rest(self.parameters(self.space.bounds[:, 0]))
-        x0 = self.net.initial_state(phi=0.0, r=0.0) if x0 is None else self.net.check_state(x0)
+        if x0 is None:
+            phi = 0.0 if rng is None else rng.uniform(0.0, 2 * math.pi, n)
+            x0 = self.net.initial_state(phi=phi, r=0.0)
+        x0 = self.net.check_state(x0)
         self.cpg = distributed_cpg(self.net, self.p, x0, link=link, step=dt)
         m = Master(tick=0.001, seed=seed)
         self.cpg.add_to(m)
