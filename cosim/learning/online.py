@@ -452,6 +452,7 @@ def powell_online(
     max_evaluations: int = 200,
     log: str | Path | None = None,
     progress: Callable[[dict], None] | None = None,
+    meta: dict | None = None,
 ) -> OnlineResult:
     """Maximise the robot's speed over its space with Powell's method, online.
 
@@ -471,6 +472,8 @@ def powell_online(
         JSON evaluation log, written after every evaluation and replayed on a restart.
     progress : callable, optional
         Called with each evaluation's entry.
+    meta : dict, optional
+        More JSON-ready settings for the log's header (a log of other settings is refused).
     """
     from scipy.optimize import minimize
 
@@ -484,6 +487,7 @@ def powell_online(
         "tol_brent": tol_brent,
         "tol_powell": tol_powell,
         **_meta(robot),
+        **(meta or {}),
     }
     rec = _Log(None if log is None else Path(log), "powell", meta, names)
     iterations: list[int] = []
