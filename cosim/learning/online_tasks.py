@@ -457,16 +457,17 @@ def table_rows(records: Sequence[EvaluationRecord], robot: str | None = None) ->
     return rows
 
 
-def table_summary(rows: Sequence[dict]) -> dict:
-    """Mean and sample SD of every column over the runs (ours, and the paper's if present)."""
+def table_summary(rows: Sequence[dict], robot: str | None = None) -> dict:
+    """Mean and sample SD of every column over our runs, and over the paper's six (``robot``)."""
     out: dict[str, Any] = {}
-    for c in _COLUMNS:
-        for key in (c, f"paper_{c}"):
-            vals = np.array([r[key] for r in rows if key in r], dtype=float)
-            vals = vals[np.isfinite(vals)]
-            if vals.size:
-                sd = float(vals.std(ddof=1)) if vals.size > 1 else 0.0
-                out[key] = {"mean": float(vals.mean()), "sd": sd, "n": int(vals.size)}
+    paper = PAPER.get(robot or "", {}).get("rows", [])
+    for k, c in enumerate(_COLUMNS):
+        for key, vals in ((c, [r[c] for r in rows]), (f"paper_{c}", [p[k] for p in paper])):
+            arr = np.array(vals, dtype=float)
+            arr = arr[np.isfinite(arr)]
+            if arr.size:
+                sd = float(arr.std(ddof=1)) if arr.size > 1 else 0.0
+                out[key] = {"mean": float(arr.mean()), "sd": sd, "n": int(arr.size)}
     return out
 
 

@@ -76,8 +76,9 @@ def test_a_powell_run_is_one_seeded_engine_task():
         assert all(0 <= v <= 0.6 for v in (m["best"][0], m["final"][0]))
     rows = table_rows(recs, "snake")
     assert rows[0]["paper_v_max_cm_s"] == PAPER["snake"]["rows"][0][0]
-    summary = table_summary(rows)
-    assert summary["v_max_cm_s"]["n"] == 2 and summary["paper_t_final_min"]["n"] == 2
+    summary = table_summary(rows, "snake")
+    assert summary["v_max_cm_s"]["n"] == 2 and summary["paper_t_final_min"]["n"] == 6
+    assert summary["paper_v_final_cm_s"]["mean"] == pytest.approx(12.3 / 6)  # Table 1
 
 
 def test_repeats_identical_serial_and_on_a_two_worker_cluster():
