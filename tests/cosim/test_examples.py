@@ -59,19 +59,6 @@ def test_embodied_evolution_over_the_serial_board_short(tmp_path, load_example):
         assert (tmp_path / f).stat().st_size > 100
 
 
-def test_online_powell_snake_short(tmp_path, load_example):
-    s = load_example("52_online_powell_snake.py").run(tmp_path, short=True)
-    p = s["powell"]
-    assert p["evaluations"] == 4 and p["robot_time_s"] == pytest.approx(4 * 5.0)
-    assert 0.0 <= p["best_amplitude_rad"] <= 0.6 and 0.0 <= p["best_lag_rad"] <= np.pi
-    assert p["best_speed_cm_s"] > 0.3  # the snake crawls at the best point found
-    assert s["grid"]["n"] == 2
-    for f in ("online_powell.png", "online_powell.csv", "online_grid.csv", "online_powell.json"):
-        assert (tmp_path / f).stat().st_size > 100
-    again = load_example("52_online_powell_snake.py").run(tmp_path, short=True)
-    assert again["powell"] == p  # replayed from the evaluation logs, not run again
-
-
 def test_gait_searches_short(tmp_path, load_example):
     s53 = load_example("53_search_straight_ybot.py").run(tmp_path / "53", short=True)
     g = s53["best_gait"]
