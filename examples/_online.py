@@ -98,7 +98,9 @@ def powell_repeats(
     Returns the records and the JSON summary (rows with the paper's beside ours).
     """
     stem = stem or f"online_{robot}"
-    task = PowellRun(spec, max_evaluations=budget, log_dir=str(out / "logs"))
+    serial = engine is None or engine.name == "serial"
+    task = PowellRun(spec, max_evaluations=budget, log_dir=str(out / "logs"),
+                     progress=serial and getattr(engine, "progress", False))
     records = evaluate_checkpointed(
         engine, task, repeat_candidates(repeats, seed), out / f"{stem}_records.json",
         desc=f"{robot} Powell runs",

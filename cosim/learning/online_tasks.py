@@ -224,6 +224,9 @@ class PowellRun:
     log_dir : str, optional
         Folder of the runs' evaluation logs ``powell_seed<S>_run<I>_trial<T>.json`` (shared
         by the workers: the same folder on every machine), replayed by a resumed run.
+    progress : bool
+        A tqdm bar per run (on the worker's terminal: this process for the serial engine)
+        with the evaluations and the best speed; it does not change the record.
     """
 
     spec: OnlineSpec = OnlineSpec()
@@ -232,6 +235,7 @@ class PowellRun:
     tol_powell: float = 0.02
     start: str = "random"
     log_dir: str | None = None
+    progress: bool = False
 
     def __post_init__(self) -> None:
         if self.start not in ("random", "space"):
@@ -264,6 +268,20 @@ class PowellRun:
         else:
             start = np.array(space.search.start)
         entries: list[dict] = []
+        bar = None
+        if self.progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=self.max_evaluations, desc=f"run {candidate.index + 1}",
+                       position=candidate.index, leave=False, unit="eval")
+
+        def step(entry: dict) -> None:
+            entries.append(entry)
+            if bar is not None:
+                bar.update(1)
+                best = max(e["speed"] for e in entries)
+                bar.set_postfix(speed_cm_s=f"{100 * best:.2f}", t_min=f"{entry['time_s'] / 60:.0f}")
+
         robot = self.spec.robot(rng)
         path = self.log_path(candidate)
         if path is not None:
@@ -276,11 +294,14 @@ class PowellRun:
                 tol_powell=self.tol_powell,
                 max_evaluations=self.max_evaluations,
                 log=path,
-                progress=entries.append,
+                progress=step,
                 meta={"seed": str(candidate.seed), "morphology": self.spec.morphology},
             )
         except SimulationDiverged as exc:
             raise _diverged(exc, entries) from None
+        finally:
+            if bar is not None:
+                bar.close()
         log = [
             {"time_s": e["time_s"], "speed": e["speed"], "x": e["x"]} for e in res.evaluations
         ]
@@ -419,10 +440,10 @@ def evaluate_checkpointed(
         done[rec.key] = rec
         if p is None:
             return
-        items = [
-            {"params": list(want[k].params), "record": r.to_dict()}
-            for k, r in done.items()
-            if k in want
+        items = [  # in the candidates' order, whatever order they finished in
+            {"params": list(c.params), "record": done[c.key].to_dict()}
+            for c in cands
+            if c.key in done
         ]
         dump_json(p, {"kind": "online batch", "records": items})
 
