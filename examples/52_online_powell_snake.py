@@ -25,7 +25,8 @@ Writes online_snake.{csv,json,png} (the table and Fig. 12/16-style runs), online
 online_powell.png (Fig. 14), online_powell.json (summary) and the checkpoints.
 
 Run: python examples/52_online_powell_snake.py [--short] [--out DIR] [--repeats N]
-     [--budget N] [--seed S] [--engine serial|process|dask] [--workers N] [--scheduler ADDR]
+     [--budget N] [--seed S] [--resume rest|exact] [--engine serial|process|dask]
+     [--workers N] [--scheduler ADDR]
 """
 
 from __future__ import annotations
@@ -52,6 +53,7 @@ def run(
     repeats: int | None = None,
     budget: int | None = None,
     seed: int = 0,
+    resume: str = "rest",
 ) -> dict:
     """Powell repeats and the grid on ``engine`` (serial when None); write files; summary."""
     out = Path(out_dir)
@@ -60,7 +62,8 @@ def run(
     budget = budget or (4 if short else 120)
     n_grid = 2 if short else 9
     spec = OnlineSpec.paper("snake", **phases(short))
-    records, table = powell_repeats(out, "snake", spec, repeats, budget, seed, engine)
+    records, table = powell_repeats(out, "snake", spec, repeats, budget, seed, engine,
+                                    resume=resume)
 
     grid_spec = OnlineSpec.paper("snake", **phases(short))
     space = grid_spec.make_space()

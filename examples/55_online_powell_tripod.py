@@ -22,7 +22,8 @@ Writes online_tripod.{csv,json,png} (the table with the paper's Table 3 beside o
 runs against robot time), online_tripod_summary.json and the checkpoints.
 
 Run: python examples/55_online_powell_tripod.py [--short] [--out DIR] [--repeats N]
-     [--budget N] [--seed S] [--engine serial|process|dask] [--workers N] [--scheduler ADDR]
+     [--budget N] [--seed S] [--resume rest|exact] [--engine serial|process|dask]
+     [--workers N] [--scheduler ADDR]
 """
 
 from __future__ import annotations
@@ -33,9 +34,10 @@ from _online import online_cli, powell_example
 
 
 def run(out_dir: str | Path, short: bool = False, engine=None, repeats: int | None = None,
-        budget: int | None = None, seed: int = 0) -> dict:
+        budget: int | None = None, seed: int = 0, resume: str = "rest") -> dict:
     """Six (``repeats``) online Powell runs of the tripod on ``engine``; returns the summary."""
-    return powell_example("tripod", out_dir, short, engine, repeats, budget, seed)
+    return powell_example("tripod", out_dir, short, engine, repeats, budget, seed,
+                          resume=resume)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,8 @@ Run again with the same ``--out`` to resume.
 Writes online_quadruped.{csv,json,png}, online_quadruped_summary.json and the checkpoints.
 
 Run: python examples/56_online_powell_quadruped.py [--short] [--out DIR] [--repeats N]
-     [--budget N] [--seed S] [--engine serial|process|dask] [--workers N] [--scheduler ADDR]
+     [--budget N] [--seed S] [--resume rest|exact] [--engine serial|process|dask]
+     [--workers N] [--scheduler ADDR]
 """
 
 from __future__ import annotations
@@ -30,9 +31,10 @@ from _online import online_cli, powell_example
 
 
 def run(out_dir: str | Path, short: bool = False, engine=None, repeats: int | None = None,
-        budget: int | None = None, seed: int = 0) -> dict:
+        budget: int | None = None, seed: int = 0, resume: str = "rest") -> dict:
     """Six (``repeats``) online Powell runs of the quadruped on ``engine``; the summary."""
-    return powell_example("quadruped", out_dir, short, engine, repeats, budget, seed)
+    return powell_example("quadruped", out_dir, short, engine, repeats, budget, seed,
+                          resume=resume)
 
 
 if __name__ == "__main__":

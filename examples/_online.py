@@ -68,6 +68,9 @@ def online_cli(
     if powell:
         ap.add_argument("--budget", type=_positive_int, default=None,
                         help="Powell evaluations per run (default: the example's)")
+        ap.add_argument("--resume", choices=("rest", "exact"), default="rest",
+                        help="a stopped run: replay its log and restart the robot from rest "
+                             "(default), or re-simulate the logged evaluations exactly")
     if extra is not None:
         extra(ap)
     add_engine_arguments(ap)
@@ -92,6 +95,7 @@ def powell_repeats(
     seed: int,
     engine=None,
     stem: str | None = None,
+    resume: str = "rest",
 ) -> tuple[list, dict]:
     """Run ``repeats`` Powell runs on ``engine``; write ``<stem>.csv/.json/.png``.
 
@@ -99,7 +103,7 @@ def powell_repeats(
     """
     stem = stem or f"online_{robot}"
     serial = engine is None or engine.name == "serial"
-    task = PowellRun(spec, max_evaluations=budget, log_dir=str(out / "logs"),
+    task = PowellRun(spec, max_evaluations=budget, log_dir=str(out / "logs"), resume=resume,
                      progress=serial and getattr(engine, "progress", False))
     records = evaluate_checkpointed(
         engine, task, repeat_candidates(repeats, seed), out / f"{stem}_records.json",
@@ -184,6 +188,7 @@ def powell_example(
     budget: int | None = None,
     seed: int = 0,
     full_budget: int = 300,
+    resume: str = "rest",
 ) -> dict:
     """Examples 55 and 56: ``repeats`` online Powell runs of a paper robot; the table."""
     out = Path(out_dir)
@@ -191,7 +196,8 @@ def powell_example(
     repeats = repeats or (2 if short else 6)
     budget = budget or (3 if short else full_budget)
     spec = OnlineSpec.paper(robot, **phases(short))
-    records, table = powell_repeats(out, robot, spec, repeats, budget, seed, engine)
+    records, table = powell_repeats(out, robot, spec, repeats, budget, seed, engine,
+                                    resume=resume)
     ok = [r for r in records if r.ok]
     best = max(ok, key=lambda r: r.fitness) if ok else None
     summary = {

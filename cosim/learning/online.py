@@ -51,6 +51,7 @@ __all__ = [
     "LayoutSpace",
     "OnlineResult",
     "OnlineRobot",
+    "RESUME_MODES",
     "SnakeParameters",
     "grid_search",
     "powell_online",
@@ -385,15 +386,33 @@ class OnlineResult:
     iterations: list[int] = field(default_factory=list)
 
 
+#: How a stopped run resumes from its log: ``"rest"`` (the logged speeds are taken as they
+#: are, the robot starts from rest at the first new evaluation) or ``"exact"`` (the robot is
+#: driven through the logged parameters again, each re-simulated speed checked against the
+#: log, so the run continues exactly as the uninterrupted one; costs the logged robot time).
+RESUME_MODES = ("rest", "exact")
+
+
 class _Log:
     """Evaluation log with replay: the logged evaluations are returned without simulating.
 
-    A resumed run's robot starts from rest at its first new evaluation; its robot times are
-    continued from the last logged one.
+    ``resume="rest"``: a resumed run's robot starts from rest at its first new evaluation;
+    its robot times are continued from the last logged one. ``resume="exact"``: the logged
+    evaluations are simulated again (and checked), the robot ends where it was.
     """
 
-    def __init__(self, path: Path | None, kind: str, meta: dict, names: Sequence[str]) -> None:
+    def __init__(
+        self,
+        path: Path | None,
+        kind: str,
+        meta: dict,
+        names: Sequence[str],
+        resume: str = "rest",
+    ) -> None:
+        if resume not in RESUME_MODES:
+            raise EvolutionError(f"resume must be one of {RESUME_MODES}, got {resume!r}")
         self.path, self.kind, self.meta, self.names = path, kind, meta, tuple(names)
+        self.resume = resume
         self.entries: list[dict] = []
         self.replay: list[dict] = []
         self.offset: float | None = None
@@ -420,6 +439,15 @@ class _Log:
                     f"{self.path}: the run asks for {x.tolist()} where the log has "
                     f"{self._x(e)}; it was written by other settings"
                 )
+            if self.resume == "exact":  # drive the robot through the logged gait again
+                speed = float(robot.evaluate(x))
+                if speed != float(e["speed"]):
+                    raise EvolutionError(
+                        f"{self.path}: re-simulating logged evaluation {len(self.entries) + 1} "
+                        f"gave {speed!r} m/s where the log has {e['speed']!r}; the log was "
+                        "written by another robot or build (resume='rest' replays it as is)"
+                    )
+                self.offset = e["time_s"] - robot.time
             self.entries.append({**e, "replayed": True})
             return float(e["speed"])
         t0 = robot.time
@@ -453,6 +481,7 @@ def powell_online(
     log: str | Path | None = None,
     progress: Callable[[dict], None] | None = None,
     meta: dict | None = None,
+    resume: str = "rest",
 ) -> OnlineResult:
     """Maximise the robot's speed over its space with Powell's method, online.
 
@@ -474,6 +503,10 @@ def powell_online(
         Called with each evaluation's entry.
     meta : dict, optional
         More JSON-ready settings for the log's header (a log of other settings is refused).
+    resume : str
+        :data:`RESUME_MODES`: ``"rest"`` (default; replay the log, the robot restarts from
+        rest) or ``"exact"`` (simulate the logged evaluations again: the resumed run equals
+        the uninterrupted one).
     """
     from scipy.optimize import minimize
 
@@ -489,7 +522,7 @@ def powell_online(
         **_meta(robot),
         **(meta or {}),
     }
-    rec = _Log(None if log is None else Path(log), "powell", meta, names)
+    rec = _Log(None if log is None else Path(log), "powell", meta, names, resume)
     iterations: list[int] = []
 
     def objective(z: np.ndarray) -> float:

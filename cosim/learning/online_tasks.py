@@ -224,6 +224,10 @@ class PowellRun:
     log_dir : str, optional
         Folder of the runs' evaluation logs ``powell_seed<S>_run<I>_trial<T>.json`` (shared
         by the workers: the same folder on every machine), replayed by a resumed run.
+    resume : str
+        How a run with a log resumes (:data:`cosim.learning.online.RESUME_MODES`):
+        ``"rest"`` (replay, the robot restarts from rest) or ``"exact"`` (re-simulate the
+        logged evaluations, then go on exactly as the uninterrupted run).
     progress : bool
         A tqdm bar per run (on the worker's terminal: this process for the serial engine)
         with the evaluations and the best speed; it does not change the record.
@@ -235,11 +239,17 @@ class PowellRun:
     tol_powell: float = 0.02
     start: str = "random"
     log_dir: str | None = None
+    resume: str = "rest"
     progress: bool = False
 
     def __post_init__(self) -> None:
         if self.start not in ("random", "space"):
             raise EvolutionError(f"PowellRun.start must be 'random' or 'space', got {self.start!r}")
+        from .online import RESUME_MODES
+
+        if self.resume not in RESUME_MODES:
+            raise EvolutionError(f"PowellRun.resume must be one of {RESUME_MODES}, got "
+                                 f"{self.resume!r}")
         if not (isinstance(self.max_evaluations, int) and self.max_evaluations >= 1):
             raise EvolutionError(
                 f"PowellRun.max_evaluations must be an integer >= 1, got {self.max_evaluations!r}"
@@ -295,6 +305,7 @@ class PowellRun:
                 max_evaluations=self.max_evaluations,
                 log=path,
                 progress=step,
+                resume=self.resume,
                 meta={"seed": str(candidate.seed), "morphology": self.spec.morphology},
             )
         except SimulationDiverged as exc:

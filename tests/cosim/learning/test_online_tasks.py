@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -109,6 +110,27 @@ def test_a_stopped_powell_run_resumes_from_its_log(tmp_path):
         PowellRun(OnlineSpec(**SHORT), start="space", log_dir=str(tmp_path))(
             Candidate((), 3, 0, 1)
         )
+
+
+def test_an_exact_resume_equals_the_uninterrupted_run(tmp_path):
+    cand = Candidate((), 5, 0, 0)
+    whole = PowellRun(OnlineSpec(**SHORT), max_evaluations=4)(cand).metrics
+    PowellRun(OnlineSpec(**SHORT), max_evaluations=2, log_dir=str(tmp_path))(cand)
+    exact = PowellRun(OnlineSpec(**SHORT), max_evaluations=4, log_dir=str(tmp_path),
+                      resume="exact")(cand).metrics
+    assert exact["replayed"] == 2 and whole["replayed"] == 0
+    assert {k: v for k, v in exact.items() if k != "replayed"} == {
+        k: v for k, v in whole.items() if k != "replayed"}  # every speed and time, exactly
+    # a log the robot does not reproduce is refused, naming the evaluation
+    (log,) = tmp_path.glob("*.json")
+    data = json.loads(log.read_text())
+    data["evaluations"][1]["speed"] += 1e-3
+    log.write_text(json.dumps(data))
+    with pytest.raises(EvolutionError, match="re-simulating logged evaluation 2"):
+        PowellRun(OnlineSpec(**SHORT), max_evaluations=5, log_dir=str(tmp_path),
+                  resume="exact")(cand)
+    with pytest.raises(EvolutionError, match="resume must be one of"):
+        PowellRun(resume="later")
 
 
 def test_grid_batch_from_rest_checkpointed(tmp_path):
