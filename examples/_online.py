@@ -103,7 +103,8 @@ def powell_repeats(
     """
     stem = stem or f"online_{robot}"
     serial = engine is None or engine.name == "serial"
-    task = PowellRun(spec, max_evaluations=budget, log_dir=str(out / "logs"), resume=resume,
+    task = PowellRun(spec, max_evaluations=budget, log_dir=str((out / "logs").resolve()),
+                     resume=resume,
                      progress=serial and getattr(engine, "progress", False))
     records = evaluate_checkpointed(
         engine, task, repeat_candidates(repeats, seed), out / f"{stem}_records.json",

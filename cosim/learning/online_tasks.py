@@ -283,7 +283,7 @@ class PowellRun:
             from tqdm import tqdm
 
             bar = tqdm(total=self.max_evaluations, desc=f"run {candidate.index + 1}",
-                       position=candidate.index, leave=False, unit="eval")
+                       leave=False, unit="eval")
 
         def step(entry: dict) -> None:
             entries.append(entry)
