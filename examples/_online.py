@@ -147,7 +147,8 @@ def plot_runs(path: Path, robot: str, records) -> None:
     import matplotlib.pyplot as plt
 
     ok = [r for r in records if r.ok]
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.5, 6), sharex=True,
+                                      layout="constrained")
     if ok:
         first = ok[0].metrics
         t = np.array([e["time_s"] for e in first["log"]]) / 60.0
@@ -168,9 +169,9 @@ def plot_runs(path: Path, robot: str, records) -> None:
     bottom.axhline(np.mean([r[2] for r in paper]), color="k", ls=":", lw=1,
                    label=f"paper mean v_final ({PAPER[robot]['table']})")
     top.set(ylabel="parameter (rad)", title=f"online Powell, YaMoR {robot}: run 1")
-    top.legend(fontsize=7, ncol=3, loc="upper right")
+    top.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     bottom.set(xlabel="robot time (min)", ylabel="speed (cm/s)")
-    bottom.legend(fontsize=7, loc="upper left")
+    bottom.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     save_figure(fig, path)
 
 
