@@ -122,7 +122,8 @@ def run(
 
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(names), figsize=(4 * len(names), 3.6), sharey=True)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 4.0), sharey=True,
+                             layout="constrained")
     for ax, name in zip(np.atleast_1d(axes), names, strict=True):
         f = fits[name]
         ax.errorbar(nus, f["mean_cm_s"], yerr=f["sd_cm_s"], fmt="o", capsize=3,
@@ -133,7 +134,7 @@ def run(
         ax.plot(0.3, PAPER["quadruped"]["frequency"]["speed_at_0.3_cm_s"], "kx", ms=9,
                 label="paper: ~3.5 cm/s at 0.3")
         ax.set(xlabel="frequency nu = omega / 2 pi (Hz)", title=f"gait {name}")
-        ax.legend(fontsize=7, loc="upper left")
+        ax.legend(fontsize=7, loc="best")
     np.atleast_1d(axes)[0].set_ylabel("speed (cm/s)")
     save_figure(fig, out / "speed_vs_frequency.png")
     summary = {
