@@ -133,6 +133,46 @@ def test_an_exact_resume_equals_the_uninterrupted_run(tmp_path):
         PowellRun(resume="later")
 
 
+KILLED_RUN = """
+import sys
+from cosim.learning.evaluation import Candidate
+from cosim.learning.online_tasks import OnlineSpec, PowellRun
+spec = OnlineSpec(upload_s=0.5, settle_s=1.0, window_s=1.0)
+PowellRun(spec, max_evaluations=5, log_dir=sys.argv[1])(Candidate((), 9, 0, 0))
+"""
+
+
+@pytest.mark.slow  # ~30 s quiet, 80 s loaded: a process killed by SIGKILL, then two runs
+def test_a_killed_run_resumed_exactly_equals_the_uninterrupted_one(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+    proc = subprocess.Popen([sys.executable, "-c", KILLED_RUN, str(tmp_path)], env=env)
+    log = tmp_path / "powell_seed9_run0_trial0.json"
+    deadline = time.monotonic() + 240
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if log.exists() and len(json.loads(log.read_text())["evaluations"]) >= 2:
+                break
+            time.sleep(0.05)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    logged = len(json.loads(log.read_text())["evaluations"])
+    assert 2 <= logged < 5  # killed in the middle of the run
+    cand = Candidate((), 9, 0, 0)
+    resumed = PowellRun(OnlineSpec(**SHORT), max_evaluations=5, log_dir=str(tmp_path),
+                        resume="exact")(cand).metrics
+    whole = PowellRun(OnlineSpec(**SHORT), max_evaluations=5)(cand).metrics
+    assert resumed["replayed"] == logged
+    assert {k: v for k, v in resumed.items() if k != "replayed"} == {
+        k: v for k, v in whole.items() if k != "replayed"}
+
+
 def test_grid_batch_from_rest_checkpointed(tmp_path):
     spec = OnlineSpec(upload_s=8.0, settle_s=1.0, window_s=1.0)
     space = spec.make_space()
