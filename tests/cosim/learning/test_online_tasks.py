@@ -57,6 +57,14 @@ def test_legged_online_robots_close_their_loop_and_move(morphology, space, size,
     assert sorted(np.round(x_o, 12)) == sorted([0.0] * loop + [round(x[2], 12)] * loop)
 
 
+def test_the_snake_space_of_the_registry_is_the_snake_parameters():
+    legacy = OnlineRobot(**SHORT)
+    layout = OnlineRobot("yamor_snake", LayoutSpace("yamor_snake", "paper_snake"), **SHORT)
+    assert legacy.graph == layout.graph
+    for x in ([0.0, 0.0], [0.59, 0.81], [0.6, math.pi]):
+        np.testing.assert_array_equal(legacy.parameters(np.array(x)), layout.parameters(x))
+
+
 def test_loops_are_refused_by_the_snake_space():
     with pytest.raises(EvolutionError, match="loop"):
         OnlineRobot("yamor_tripod", **SHORT)
