@@ -5,10 +5,22 @@
 * :mod:`cosim.studies.hoap3` -- the thesis's chapter 4 on HOAP-3: the feature waveform
   fitted to the model-based reference walk, the crescendo start, the evolution's fitness
   (import it by its module path).
+* :mod:`cosim.studies.thesis` -- the thesis's chapter 3 controller tables (sine, Fourier,
+  neural oscillator, inverse sinusoid) evolved and evaluated on the evaluation engine.
 
 The engine (:mod:`cosim`) never imports this package.
 """
 
 from .paper import ChainSetup, body_reference_lags, convergence_trial, delay_trial, joint_phases
+from .thesis import STUDIES, StudySettings, run_study
 
-__all__ = ["ChainSetup", "body_reference_lags", "convergence_trial", "delay_trial", "joint_phases"]
+__all__ = [
+    "STUDIES",
+    "ChainSetup",
+    "StudySettings",
+    "body_reference_lags",
+    "convergence_trial",
+    "delay_trial",
+    "joint_phases",
+    "run_study",
+]

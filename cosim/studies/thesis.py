@@ -1,0 +1,1135 @@
+"""The thesis's controller tables (chapter 3) evolved and evaluated on the evaluation engine.
+
+Four studies, one per controller family (``STUDIES``), each a list of :class:`Entry` (a
+controller on a configuration, the thesis table it reproduces):
+
+* ``"sine"`` -- the sinusoidal controller (eq. 3.1) on the five configurations: the best
+  parameters (Tables 3.3-3.7, 3.9; the Lizard twice, two independent epochs as the thesis),
+  their phase differences (3.8, 3.10) and the mean / SD speed of the best over ``trials``
+  evaluations (Table 3.11).
+* ``"fourier"`` -- ffc Minibot (3.14), tfc Minibot (3.15), ffc Y-bot (3.16), tfc Y-bot (3.17)
+  and tfc Lizard (3.18), the last two with the first generation seeded above a speed
+  threshold, and their speeds.
+* ``"neural"`` -- the neural oscillator (homogeneous, 5 parameters) on the five
+  configurations; the phase differences of the Tripod, Quadropod and Y-bot (3.23-3.25) and the
+  5 x 5 cross-evaluation (Table 3.26) with the N/A (tipped over) and U/P (unstable phase)
+  rules.
+* ``"invsin"`` -- the inverse sinusoid (4 parameters): the Quadropod's phase differences (3.27)
+  and the speeds of the five configurations (3.28).
+
+Every evolution is the GA/ES hybrid (:func:`cosim.learning.evolution.evolve`) on an engine of
+:mod:`cosim.learning.evaluation`, checkpointed per (study, entry) so a stopped run resumes
+where it was, on any engine; the trials of a best controller are cached per cell. The
+(R) choices (the thesis's text lost them) are the defaults of :class:`StudySettings`; see
+``docs/thesis-tables.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import re
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import loco_io
+
+from ..errors import CosimError, EvolutionError
+
+__all__ = [
+    "CONFIGURATIONS",
+    "FULL_GENERATIONS",
+    "STUDIES",
+    "THESIS",
+    "CellVerdict",
+    "Entry",
+    "StudySettings",
+    "cell_verdict",
+    "cross_table",
+    "evaluate_trials",
+    "evolve_entry",
+    "main",
+    "parameter_table",
+    "phase_pairs",
+    "run_study",
+    "sine_phase_differences",
+    "speed_summary",
+]
+
+#: The thesis's five configurations, in its order.
+CONFIGURATIONS = ("minibot", "tripod", "quadropod", "ybot", "lizard")
+#: (R) Generations of a full run: the thesis's count is lost in the source text.
+FULL_GENERATIONS = 10
+
+_LABELS = {
+    "minibot": "Minibot",
+    "tripod": "Tripod",
+    "quadropod": "Quadropod",
+    "ybot": "Y-bot",
+    "lizard": "Lizard",
+}
+
+
+class StudyError(CosimError, ValueError):
+    """A study asked for something that does not exist or does not fit its checkpoint."""
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One evolution of a study: a controller family on a configuration.
+
+    Parameters
+    ----------
+    key : str
+        Unique name within the study (file stem of its checkpoint and results).
+    controller : str
+        :class:`~cosim.learning.evaluation.GaitSpec` controller kind.
+    morphology : str
+        Configuration (built-in morphology).
+    table : str
+        The thesis table of its best parameters (``""``: none).
+    seeded : bool
+        First generation only from random candidates faster than ``seed_speed``.
+    epoch : int
+        Independent run with the same settings (added to the run seed): the thesis's two
+        Lizard sine epochs.
+    """
+
+    key: str
+    controller: str
+    morphology: str
+    table: str = ""
+    seeded: bool = False
+    epoch: int = 0
+
+
+STUDIES: dict[str, tuple[Entry, ...]] = {
+    "sine": (
+        Entry("minibot", "sinusoidal", "minibot", "3.3"),
+        Entry("tripod", "sinusoidal", "tripod", "3.4"),
+        Entry("quadropod", "sinusoidal", "quadropod", "3.5"),
+        Entry("ybot", "sinusoidal", "ybot", "3.6"),
+        Entry("lizard", "sinusoidal", "lizard", "3.7"),
+        Entry("lizard_2", "sinusoidal", "lizard", "3.9", epoch=1),
+    ),
+    "fourier": (
+        Entry("ffc_minibot", "ffc", "minibot", "3.14"),
+        Entry("tfc_minibot", "tfc", "minibot", "3.15"),
+        Entry("ffc_ybot", "ffc", "ybot", "3.16"),
+        Entry("tfc_ybot", "tfc", "ybot", "3.17", seeded=True),
+        Entry("tfc_lizard", "tfc", "lizard", "3.18", seeded=True),
+    ),
+    "neural": tuple(Entry(c, "neural", c) for c in CONFIGURATIONS),
+    "invsin": tuple(Entry(c, "invsin", c) for c in CONFIGURATIONS),
+}
+
+#: The thesis's values as extracted from its text (``None``: lost in the extraction).
+#: Speeds in cm/s as (mean, SD); phase differences in degrees.
+THESIS: dict[str, Any] = {
+    "3.11": {
+        "minibot": (3.41, 0.11),
+        "tripod": (3.10, 0.41),
+        "quadropod": (4.22, 0.08),
+        "ybot": (6.23, 0.28),
+        "lizard": (4.57, 0.08),  # forward gait
+        "lizard_2": (5.28, 0.06),  # lateral gait
+    },
+    "3.28": {
+        "minibot": (2.72, 0.13),
+        "tripod": (1.26, 0.23),
+        "quadropod": (2.63, 0.27),
+        "ybot": (3.75, 0.12),
+        "lizard": (2.32, 0.08),
+    },
+    # Table 3.26: rows = robot, columns = controller (evolved on), (mean, SD) or "N/A"/"U/P"
+    "3.26": {
+        "minibot": {
+            "minibot": (3.12, 0.04),
+            "tripod": (2.60, 0.18),
+            "quadropod": (2.84, 0.04),
+            "ybot": "N/A",
+            "lizard": (2.73, 0.06),
+        },
+        "tripod": {
+            "minibot": "U/P",
+            "tripod": (1.48, 0.17),
+            "quadropod": (1.31, 0.28),
+            "ybot": (1.15, 0.56),
+            "lizard": (1.26, 0.31),
+        },
+        "quadropod": {
+            "minibot": (2.10, 0.77),
+            "tripod": (1.45, 0.22),
+            "quadropod": (3.66, 0.42),
+            "ybot": (1.61, 0.48),
+            "lizard": (2.68, 0.46),
+        },
+        "ybot": {
+            "minibot": (3.0, 0.57),
+            "tripod": (1.76, 0.42),
+            "quadropod": (3.44, 0.47),
+            "ybot": (5.31, 0.89),
+            "lizard": (5.08, 0.37),
+        },
+        "lizard": {
+            "minibot": "U/P",
+            "tripod": (4.52, 0.57),
+            "quadropod": "U/P",
+            "ybot": "U/P",
+            "lizard": (5.92, 0.32),
+        },
+    },
+    "3.26_robot_average": {
+        "minibot": 2.26,
+        "tripod": 1.04,
+        "quadropod": 2.30,
+        "ybot": 3.72,
+        "lizard": 2.1,
+    },
+    "3.26_controller_average": {
+        "minibot": 1.64,
+        "tripod": 2.36,
+        "quadropod": 2.25,
+        "ybot": 1.61,
+        "lizard": 3.53,
+    },
+    "3.26_stable_off_diagonal": (15, 20),
+    # inverse sinusoid, from the text of 3.3.3.i (the tables themselves are lost)
+    "invsin_minibot_phase_deg": 117.17,
+    "invsin_tripod_m2_phase_deg": 148.67,
+    "lost": (
+        "3.3",
+        "3.5",
+        "3.6",
+        "3.7",
+        "3.8",
+        "3.9",
+        "3.10",
+        "3.14",
+        "3.15",
+        "3.16",
+        "3.17",
+        "3.18",
+        "3.23",
+        "3.24",
+        "3.25",
+        "3.27",
+        "the Fourier speeds",
+        "the neural speeds of 3.3.2.i (Table 3.26's diagonal stands for them)",
+        "the seed threshold",
+        "the generation count",
+        "the unstable-phase SD threshold",
+    ),
+}
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """Settings of a study run (defaults: the full mode; (R) = reconstructed).
+
+    Parameters
+    ----------
+    population : int
+        Candidates per generation (thesis: 50 in simulation).
+    generations : int
+        Generations (R: :data:`FULL_GENERATIONS`, the thesis's count is lost).
+    elites : int
+        Elites carried unchanged (and mutated once each).
+    duration : float
+        Simulated time of one evaluation during the evolution, s (thesis: 10 s).
+    eval_duration : float
+        Simulated time of one evaluation of the best, s (Tables 3.26, 3.28: 100 s; Table
+        3.11's is lost, R: 10 s as the evolution's).
+    trials : int
+        Evaluations of the best (thesis: 10).
+    start_spread : float
+        The best's trials start from joint angles perturbed within +- this, rad (R: 0.05);
+        the evolution starts unperturbed.
+    seed : int
+        Run seed (each entry adds its ``epoch``).
+    seed_speed : float
+        Threshold of a seeded first generation, cm/s (R: 0.5; the thesis's is lost).
+    max_seed_tries : int
+        Evaluations allowed for seeding the first generation.
+    phase_sd_max : float
+        A trial's phase is unstable when the SD of any module pair's phase difference is
+        above this, rad (R: 0.5; the thesis's threshold is lost).
+    min_fraction : float
+        N/A and U/P apply when at least this fraction of the trials tipped over / were
+        unstable (thesis: 4 of 10).
+    """
+
+    population: int = 50
+    generations: int = FULL_GENERATIONS
+    elites: int = 2
+    duration: float = 10.0
+    eval_duration: float = 10.0
+    trials: int = 10
+    start_spread: float = 0.05
+    seed: int = 0
+    seed_speed: float = 0.5
+    max_seed_tries: int = 1000
+    phase_sd_max: float = 0.5
+    min_fraction: float = 0.4
+
+    def __post_init__(self) -> None:
+        for name in ("population", "generations", "trials", "max_seed_tries"):
+            if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
+                raise StudyError(f"StudySettings.{name} must be an integer >= 1")
+        for name in ("duration", "eval_duration", "phase_sd_max"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise StudyError(f"StudySettings.{name} must be > 0, got {v!r}")
+        if not 0 < self.min_fraction <= 1:
+            raise StudyError(f"StudySettings.min_fraction must be in (0, 1]: {self.min_fraction}")
+
+    @classmethod
+    def full(cls, study: str) -> StudySettings:
+        """The documented full mode of ``study`` (100 s trials for neural and invsin)."""
+        _entries(study)
+        return cls(eval_duration=100.0 if study in ("neural", "invsin") else 10.0)
+
+    @classmethod
+    def short(cls, study: str) -> StudySettings:
+        """The CI mode: population 4, 1 generation, 1 s evaluations, 2 trials."""
+        _entries(study)
+        return cls(
+            population=4,
+            generations=1,
+            elites=1,
+            duration=1.0,
+            eval_duration=1.0,
+            trials=2,
+            seed_speed=0.01,
+            max_seed_tries=40,
+        )
+
+    @property
+    def min_count(self) -> int:
+        """Trials that make a cell N/A or U/P: ``ceil(min_fraction * trials)`` (10 -> 4)."""
+        return max(1, math.ceil(self.min_fraction * self.trials - 1e-9))
+
+
+def _entries(study: str) -> tuple[Entry, ...]:
+    if study not in STUDIES:
+        raise StudyError(f"unknown study {study!r}; the studies are {', '.join(STUDIES)}")
+    return STUDIES[study]
+
+
+# ---------------------------------------------------------------------- tasks and runs
+def _gait_spec(controller: str, morphology: str, duration: float, spread: float, phases: bool):
+    from cosim.learning.evaluation import GaitSpec
+
+    have = {f.name for f in fields(GaitSpec)}
+    extra: dict[str, Any] = {}
+    if "start_spread" in have:
+        extra["start_spread"] = spread
+    if "phase_metrics" in have:
+        extra["phase_metrics"] = phases
+    return GaitSpec(morphology=morphology, controller=controller, duration=duration, **extra)
+
+
+def _task(controller: str, morphology: str, duration: float, spread=0.0, phases=False):
+    from cosim.learning.evaluation import GaitTask
+
+    return GaitTask.build(_gait_spec(controller, morphology, duration, spread, phases))
+
+
+def evolve_entry(
+    study: str,
+    entry: Entry,
+    settings: StudySettings,
+    engine,
+    folder: str | Path,
+    progress: bool = False,
+) -> dict:
+    """Evolve (or resume, or reload) ``entry``; its best parameters and history.
+
+    The checkpoint is ``folder/checkpoints/<study>_<key>.json``: a stopped run resumes from
+    it (on any engine), a finished one returns at once.
+
+    Returns
+    -------
+    dict
+        ``names``, ``params`` (the best vector), ``best_distance_m``, ``best_speed_cm_s``
+        (over ``settings.duration``), ``history``, ``evaluations``, ``wall_time_s`` (this
+        process), ``seed``.
+    """
+    from cosim.learning.evolution import EvolutionSettings, GeneSpace, evolve
+
+    task = _task(entry.controller, entry.morphology, settings.duration)
+    threshold = settings.seed_speed / 100 * settings.duration if entry.seeded else None
+    evo_settings = EvolutionSettings(
+        population=settings.population,
+        elites=settings.elites,
+        generations=settings.generations,
+        seed=settings.seed + entry.epoch,
+        seed_threshold=threshold,
+        max_seed_tries=max(settings.max_seed_tries, settings.population),
+    )
+    path = Path(folder) / "checkpoints" / f"{study}_{entry.key}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    res = evolve(
+        task,
+        GeneSpace(task.names, task.lower, task.upper),
+        evo_settings,
+        path,
+        progress=progress,
+        engine=engine,
+    )
+    return {
+        "names": list(task.names),
+        "modules": list(task.modules),
+        "params": res.best_genome.tolist(),
+        "best_distance_m": res.best_fitness,
+        "best_speed_cm_s": 100 * res.best_fitness / settings.duration,
+        "history": res.history,
+        "evaluations": res.evaluations,
+        "wall_time_s": time.perf_counter() - t0,
+        "seed": evo_settings.seed,
+        "seed_threshold_m": threshold,
+    }
+
+
+def evaluate_trials(
+    controller: str,
+    morphology: str,
+    params: Sequence[float],
+    settings: StudySettings,
+    engine,
+    cache: str | Path | None = None,
+    phases: bool = False,
+) -> list:
+    """``settings.trials`` evaluations of ``params`` (perturbed starts), as records.
+
+    Trial ``t`` is the candidate ``(settings.seed, generation 0, index 0, trial t)``: the same
+    perturbed starts for every cell (common random numbers), the same records on any engine.
+    With ``cache`` the records are kept in that JSON file and reused when the controller,
+    morphology, parameters and settings are the same.
+    """
+    from cosim.learning.evaluation import Candidate, EvaluationRecord
+
+    key = {
+        "controller": controller,
+        "morphology": morphology,
+        "params": [float(p) for p in params],
+        "duration": settings.eval_duration,
+        "trials": settings.trials,
+        "start_spread": settings.start_spread,
+        "seed": settings.seed,
+        "phases": phases,
+    }
+    path = None if cache is None else Path(cache)
+    if path is not None and path.exists():
+        saved = loco_io.read_json(path, "trial cache", StudyError)
+        if saved.get("key") == key:
+            return [EvaluationRecord.from_dict(r) for r in saved["records"]]
+    task = _task(controller, morphology, settings.eval_duration, settings.start_spread, phases)
+    cands = [
+        Candidate(tuple(key["params"]), settings.seed, 0, 0, t) for t in range(settings.trials)
+    ]
+    records = engine.evaluate(task, cands, desc=f"{controller} on {morphology}")
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        loco_io.write_json(path, {"key": key, "records": [r.to_dict() for r in records]})
+    return records
+
+
+# ---------------------------------------------------------------------- table builders
+def _sd(values: Sequence[float]) -> float:
+    v = np.asarray(values, dtype=float)
+    return float(v.std(ddof=1)) if v.size > 1 else 0.0
+
+
+def speed_summary(records: Sequence, duration: float) -> dict:
+    """Mean and SD (ddof 1) of the speed over trials, cm/s (a failed trial scores 0).
+
+    Also ``speeds_cm_s`` per trial, ``failures`` (kinds), ``direction_deg`` of trial 0's
+    displacement (world frame, 0 = +x).
+    """
+    speeds = [100.0 * r.fitness / duration for r in records]
+    d = records[0].metrics.get("displacement_m") if records else None
+    direction = None if not d else math.degrees(math.atan2(d[1], d[0]))
+    return {
+        "mean_cm_s": float(np.mean(speeds)) if speeds else 0.0,
+        "sd_cm_s": _sd(speeds),
+        "speeds_cm_s": speeds,
+        "failures": [r.failure_kind for r in records if not r.ok],
+        "direction_deg": direction,
+    }
+
+
+def phase_pairs(metrics: dict) -> dict[str, tuple[float, float]]:
+    """Per module pair ``"a-b"``: (mean, SD) of the phase difference, rad, from a record.
+
+    Reads the task's ``phase_pairs`` metric (``GaitSpec.phase_metrics``); empty when the
+    record has none.
+    """
+    raw = metrics.get("phase_pairs") or {}
+    out = {}
+    for k, v in raw.items():
+        if isinstance(v, dict):
+            out[k] = (float(v["mean"]), float(v["sd"]))
+        else:
+            out[k] = (float(v[0]), float(v[1]))
+    return out
+
+
+def _tipped(record) -> bool:
+    return record.failure_kind == "fell" or record.metrics.get("tipped_at_s") is not None
+
+
+@dataclass(frozen=True)
+class CellVerdict:
+    """A cross-evaluation cell: ``status`` is ``"ok"``, ``"N/A"`` or ``"U/P"``.
+
+    Attributes
+    ----------
+    status : str
+        ``"N/A"`` when at least ``min_count`` trials tipped over (or failed otherwise),
+        else ``"U/P"`` when at least ``min_count`` trials had a module pair whose phase
+        difference's SD is above ``phase_sd_max``, else ``"ok"``.
+    mean_cm_s, sd_cm_s : float
+        Speed over the trials (reported for every status).
+    tipped, unstable : int
+        Trials that tipped over / had an unstable phase.
+    """
+
+    status: str
+    mean_cm_s: float
+    sd_cm_s: float
+    tipped: int
+    unstable: int
+
+    @property
+    def stable(self) -> bool:
+        """The thesis's "stable gait": neither N/A nor U/P."""
+        return self.status == "ok"
+
+
+def cell_verdict(records: Sequence, duration: float, settings: StudySettings) -> CellVerdict:
+    """The thesis's rules (after Table 3.26) on the trials of one cell."""
+    s = speed_summary(records, duration)
+    tipped = sum(1 for r in records if _tipped(r) or (not r.ok and r.failure_kind != "fell"))
+    unstable = 0
+    for r in records:
+        pairs = phase_pairs(r.metrics)
+        if pairs and max(sd for _, sd in pairs.values()) > settings.phase_sd_max:
+            unstable += 1
+    if tipped >= settings.min_count:
+        status = "N/A"
+    elif unstable >= settings.min_count:
+        status = "U/P"
+    else:
+        status = "ok"
+    return CellVerdict(status, s["mean_cm_s"], s["sd_cm_s"], tipped, unstable)
+
+
+def cross_table(verdicts: dict[tuple[str, str], CellVerdict], configs: Sequence[str]) -> dict:
+    """Table 3.26 from ``verdicts[(robot, controller)]``: cells, averages, stable count.
+
+    Averages are over every cell of the row / column (a N/A or U/P cell counts its measured
+    mean), as the thesis's averages include its N/A and U/P cells as 0 -- here too: an N/A or
+    U/P cell counts 0.
+    """
+    rows = {}
+    for robot in configs:
+        rows[robot] = {c: asdict(verdicts[(robot, c)]) for c in configs}
+
+    def value(v: CellVerdict) -> float:
+        return v.mean_cm_s if v.stable else 0.0
+
+    robot_avg = {r: float(np.mean([value(verdicts[(r, c)]) for c in configs])) for r in configs}
+    ctrl_avg = {c: float(np.mean([value(verdicts[(r, c)]) for r in configs])) for c in configs}
+    off = [(r, c) for r in configs for c in configs if r != c]
+    stable = sum(1 for k in off if verdicts[k].stable)
+    diagonal_best = sum(
+        1
+        for r in configs
+        if all(value(verdicts[(r, r)]) >= value(verdicts[(r, c)]) for c in configs)
+    )
+    return {
+        "cells": rows,
+        "robot_average_cm_s": robot_avg,
+        "controller_average_cm_s": ctrl_avg,
+        "stable_off_diagonal": [stable, len(off)],
+        "rows_won_by_own_controller": [diagonal_best, len(configs)],
+    }
+
+
+_NAME = re.compile(r"^(?P<p>[^\[\]]+)\[(?P<m>[^\[\]]+)\]$")
+
+
+def parameter_table(names: Sequence[str], values: Sequence[float]) -> dict:
+    """Best parameters as a table: rows = parameter, columns = module.
+
+    Names ``"A[head]"`` go to row ``A``, column ``head``; names without a module (``f``,
+    ``w``, a homogeneous controller's) to column ``"all"``.
+
+    Returns
+    -------
+    dict
+        ``parameters`` (row labels), ``modules`` (columns), ``values`` (rows of float or
+        None).
+    """
+    cells: dict[tuple[str, str], float] = {}
+    params: list[str] = []
+    modules: list[str] = []
+    for n, v in zip(names, values, strict=True):
+        m = _NAME.match(n)
+        p, mod = (m["p"], m["m"]) if m else (n, "all")
+        if p not in params:
+            params.append(p)
+        if mod not in modules:
+            modules.append(mod)
+        cells[(p, mod)] = float(v)
+    if "all" in modules:  # common parameters last, as the thesis's tables
+        modules = [m for m in modules if m != "all"] + ["all"]
+    return {
+        "parameters": params,
+        "modules": modules,
+        "values": [[cells.get((p, m)) for m in modules] for p in params],
+    }
+
+
+def sine_phase_differences(names: Sequence[str], values: Sequence[float]) -> dict:
+    """Phase difference ``phi[b] - phi[a]`` per module pair of a sine vector, rad in (-pi, pi].
+
+    Tables 3.8 and 3.10 (Lizard) and the text's phase relations of the other configurations.
+    """
+    phi = {}
+    for n, v in zip(names, values, strict=True):
+        m = _NAME.match(n)
+        if m and m["p"] == "phi":
+            phi[m["m"]] = float(v)
+    mods = list(phi)
+    out = {}
+    for i, a in enumerate(mods):
+        for b in mods[i + 1 :]:
+            d = (phi[b] - phi[a] + math.pi) % (2 * math.pi) - math.pi
+            out[f"{a}-{b}"] = math.pi if d == -math.pi else d
+    return out
+
+
+def _ordering(ours: dict[str, float], thesis: dict[str, float]) -> dict:
+    keys = [k for k in thesis if k in ours and thesis[k] is not None]
+    o = sorted(keys, key=lambda k: -ours[k])
+    t = sorted(keys, key=lambda k: -thesis[k])
+    return {"ours_fastest_first": o, "thesis_fastest_first": t, "same": o == t}
+
+
+# ---------------------------------------------------------------------- output files
+def _csv(path: Path, header: Sequence[str], rows) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with loco_io.open_atomic(path) as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+    return path
+
+
+def _json(path: Path, data: dict) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return loco_io.write_json(path, data)
+
+
+def _fmt(v) -> str:
+    return "" if v is None else f"{v:.4g}"
+
+
+def _speed_rows(speeds: dict[str, dict], thesis: dict | None) -> list[list]:
+    rows = []
+    for key, s in speeds.items():
+        t = (thesis or {}).get(key)
+        rows.append(
+            [
+                key,
+                f"{s['mean_cm_s']:.3f}",
+                f"{s['sd_cm_s']:.3f}",
+                "lost" if t is None else f"{t[0]:.2f}",
+                "lost" if t is None else f"{t[1]:.2f}",
+                ";".join(s["failures"]),
+            ]
+        )
+    return rows
+
+
+def _speed_figure(path: Path, speeds: dict[str, dict], thesis: dict | None, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys = list(speeds)
+    x = np.arange(len(keys))
+    fig, ax = plt.subplots(figsize=(max(5.0, 1.2 * len(keys) + 2), 3.6))
+    ax.bar(
+        x - 0.2,
+        [speeds[k]["mean_cm_s"] for k in keys],
+        0.4,
+        yerr=[speeds[k]["sd_cm_s"] for k in keys],
+        capsize=3,
+        label="ours",
+    )
+    if thesis:
+        tv = [thesis.get(k) for k in keys]
+        ax.bar(
+            x + 0.2,
+            [t[0] if t else 0 for t in tv],
+            0.4,
+            yerr=[t[1] if t else 0 for t in tv],
+            capsize=3,
+            label="thesis",
+            color="grey",
+        )
+    ax.set_xticks(x, keys, rotation=20)
+    ax.set(ylabel="speed (cm/s), mean +- SD", title=title)
+    ax.legend(frameon=False)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    loco_io.save_figure(fig, path, dpi=120, format="png")
+    plt.close(fig)
+
+
+def _write_parameter_tables(out: Path, stem: str, best: dict[str, dict], entries) -> dict:
+    tables = {}
+    rows = []
+    for e in entries:
+        if e.key not in best:
+            continue
+        b = best[e.key]
+        t = parameter_table(b["names"], b["params"])
+        tables[e.key] = {"thesis_table": e.table, "thesis_values": "lost", **t}
+        for p, vals in zip(t["parameters"], t["values"], strict=True):
+            for m, v in zip(t["modules"], vals, strict=True):
+                if v is not None:
+                    rows.append([e.key, e.table, p, m, f"{v:.6g}"])
+    _csv(out / f"{stem}.csv", ["entry", "thesis_table", "parameter", "module", "value"], rows)
+    return tables
+
+
+def _phase_rows(key: str, pairs: dict[str, tuple[float, float]]) -> list[list]:
+    return [
+        [key, p, f"{math.degrees(m):.2f}", f"{math.degrees(s):.2f}"] for p, (m, s) in pairs.items()
+    ]
+
+
+# ---------------------------------------------------------------------- the studies
+@dataclass
+class _Run:
+    study: str
+    out: Path
+    settings: StudySettings
+    engine: Any
+    configs: tuple[str, ...]
+    progress: bool = False
+    log: Callable[[str], None] = print
+    best: dict[str, dict] = field(default_factory=dict)
+
+    def entries(self) -> list[Entry]:
+        return [e for e in STUDIES[self.study] if e.morphology in self.configs]
+
+    def evolve_all(self) -> None:
+        for e in self.entries():
+            self.log(f"[{self.study}] evolving {e.controller} on {e.morphology} ({e.key})")
+            b = evolve_entry(self.study, e, self.settings, self.engine, self.out, self.progress)
+            self.best[e.key] = b
+            _json(self.out / "best" / f"{self.study}_{e.key}.json", {"entry": asdict(e), **b})
+            self.log(
+                f"[{self.study}] {e.key}: best {b['best_speed_cm_s']:.2f} cm/s after "
+                f"{b['evaluations']} evaluations ({b['wall_time_s']:.0f} s here)"
+            )
+
+    def trials(self, e: Entry, robot: str, phases: bool = False) -> list:
+        cache = self.out / "trials" / f"{self.study}_{e.key}_on_{robot}.json"
+        return evaluate_trials(
+            e.controller,
+            robot,
+            self.best[e.key]["params"],
+            self.settings,
+            self.engine,
+            cache,
+            phases,
+        )
+
+    def speeds(self, phases: bool = False) -> tuple[dict[str, dict], dict[str, list]]:
+        speeds, records = {}, {}
+        for e in self.entries():
+            rec = self.trials(e, e.morphology, phases)
+            records[e.key] = rec
+            speeds[e.key] = speed_summary(rec, self.settings.eval_duration)
+        return speeds, records
+
+
+def _common_summary(run: _Run) -> dict:
+    return {
+        "study": run.study,
+        "settings": asdict(run.settings),
+        "configs": list(run.configs),
+        "engine": run.engine.describe(),
+        "best": {
+            k: {x: b[x] for x in ("names", "params", "best_speed_cm_s", "evaluations", "seed")}
+            for k, b in run.best.items()
+        },
+    }
+
+
+def _sine(run: _Run) -> dict:
+    out, entries = run.out, run.entries()
+    params = _write_parameter_tables(out, "sine_parameters", run.best, entries)
+    phases = {
+        e.key: sine_phase_differences(run.best[e.key]["names"], run.best[e.key]["params"])
+        for e in entries
+    }
+    _csv(
+        out / "sine_phase_differences.csv",
+        ["entry", "pair", "phase_difference_deg"],
+        [[k, p, f"{math.degrees(v):.2f}"] for k, d in phases.items() for p, v in d.items()],
+    )
+    speeds, _ = run.speeds()
+    thesis = THESIS["3.11"]
+    _csv(
+        out / "table_3_11.csv",
+        ["entry", "mean_cm_s", "sd_cm_s", "thesis_mean_cm_s", "thesis_sd_cm_s", "failures"],
+        _speed_rows(speeds, thesis),
+    )
+    _speed_figure(out / "table_3_11.png", speeds, thesis, "Table 3.11: sinusoidal controller")
+    ours = {k: s["mean_cm_s"] for k, s in speeds.items()}
+    summary = _common_summary(run) | {
+        "parameter_tables": params,
+        "phase_differences_rad": phases,
+        "table_3_11": {k: speeds[k] | {"thesis": thesis.get(k)} for k in speeds},
+        "ordering": _ordering(ours, {k: v[0] for k, v in thesis.items()}),
+        "lizard_note": "thesis: lizard = forward gait (4.57), lizard_2 = lateral gait (5.28), "
+        "two identical epochs; ours: two epochs (seed, seed + 1), direction_deg says where "
+        "each went",
+    }
+    _json(out / "sine_tables.json", summary)
+    return summary
+
+
+def _fourier(run: _Run) -> dict:
+    out, entries = run.out, run.entries()
+    params = _write_parameter_tables(out, "fourier_parameters", run.best, entries)
+    speeds, _ = run.speeds()
+    _csv(
+        out / "fourier_speeds.csv",
+        ["entry", "mean_cm_s", "sd_cm_s", "thesis_mean_cm_s", "thesis_sd_cm_s", "failures"],
+        _speed_rows(speeds, None),
+    )
+    sine = THESIS["3.11"]
+    _speed_figure(
+        out / "fourier_speeds.png",
+        speeds,
+        None,
+        "Fourier controllers (thesis speeds lost in the extraction)",
+    )
+    summary = _common_summary(run) | {
+        "parameter_tables": params,
+        "speeds": {
+            e.key: speeds[e.key]
+            | {
+                "thesis_table": e.table,
+                "thesis": None,
+                "seeded": e.seeded,
+                "sine_thesis_same_robot": sine.get(e.morphology),
+            }
+            for e in entries
+        },
+    }
+    _json(out / "fourier_tables.json", summary)
+    return summary
+
+
+def _neural(run: _Run) -> dict:
+    out, s = run.out, run.settings
+    entries = {e.key: e for e in run.entries()}
+    verdicts: dict[tuple[str, str], CellVerdict] = {}
+    records: dict[tuple[str, str], list] = {}
+    for robot in run.configs:
+        for ctrl in run.configs:
+            rec = run.trials(entries[ctrl], robot, phases=True)
+            records[(robot, ctrl)] = rec
+            verdicts[(robot, ctrl)] = cell_verdict(rec, s.eval_duration, s)
+    table = cross_table(verdicts, run.configs)
+    thesis = THESIS["3.26"]
+    rows = []
+    for robot in run.configs:
+        for ctrl in run.configs:
+            v, t = verdicts[(robot, ctrl)], thesis[robot][ctrl]
+            rows.append(
+                [
+                    robot,
+                    ctrl,
+                    v.status,
+                    f"{v.mean_cm_s:.3f}",
+                    f"{v.sd_cm_s:.3f}",
+                    v.tipped,
+                    v.unstable,
+                    t if isinstance(t, str) else f"{t[0]:.2f}",
+                    "" if isinstance(t, str) else f"{t[1]:.2f}",
+                ]
+            )
+    _csv(
+        out / "table_3_26.csv",
+        [
+            "robot",
+            "controller",
+            "status",
+            "mean_cm_s",
+            "sd_cm_s",
+            "tipped_trials",
+            "unstable_trials",
+            "thesis_mean_cm_s",
+            "thesis_sd_cm_s",
+        ],
+        rows,
+    )
+    _cross_figure(out / "table_3_26.png", verdicts, run.configs)
+    phase_tables, phase_rows = {}, []
+    for robot, tab in (
+        ("tripod", "3.23"),
+        ("quadropod", "3.24"),
+        ("ybot", "3.25"),
+        ("minibot", ""),
+        ("lizard", ""),
+    ):
+        if robot not in run.configs:
+            continue
+        pairs = phase_pairs(records[(robot, robot)][0].metrics)
+        phase_tables[robot] = {
+            "thesis_table": tab,
+            "thesis_values": "lost" if tab else "none (text only, values lost)",
+            "trial": 0,
+            "pairs_rad": {k: list(v) for k, v in pairs.items()},
+        }
+        phase_rows += _phase_rows(robot, pairs)
+    _csv(out / "neural_phase_differences.csv", ["robot", "pair", "mean_deg", "sd_deg"], phase_rows)
+    summary = _common_summary(run) | {
+        "table_3_26": table,
+        "thesis_3_26": {
+            "cells": thesis,
+            "robot_average_cm_s": THESIS["3.26_robot_average"],
+            "controller_average_cm_s": THESIS["3.26_controller_average"],
+            "stable_off_diagonal": list(THESIS["3.26_stable_off_diagonal"]),
+        },
+        "phase_tables": phase_tables,
+        "rules": {
+            "na_min_trials": s.min_count,
+            "unstable_min_trials": s.min_count,
+            "phase_sd_max_rad": s.phase_sd_max,
+        },
+    }
+    _json(out / "neural_tables.json", summary)
+    return summary
+
+
+def _cross_figure(path: Path, verdicts, configs) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(configs)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    thesis = THESIS["3.26"]
+    for ax, which in zip(axes, ("ours", "thesis"), strict=True):
+        grid = np.zeros((n, n))
+        for i, r in enumerate(configs):
+            for j, c in enumerate(configs):
+                if which == "ours":
+                    v = verdicts[(r, c)]
+                    text = v.status if not v.stable else f"{v.mean_cm_s:.2f}\n±{v.sd_cm_s:.2f}"
+                    grid[i, j] = v.mean_cm_s if v.stable else np.nan
+                else:
+                    t = thesis[r][c]
+                    text = t if isinstance(t, str) else f"{t[0]:.2f}\n±{t[1]:.2f}"
+                    grid[i, j] = np.nan if isinstance(t, str) else t[0]
+                ax.text(j, i, text, ha="center", va="center", fontsize=8)
+        ax.imshow(grid, cmap="Greens", vmin=0)
+        labels = [_LABELS[c] for c in configs]
+        ax.set_xticks(range(n), labels, rotation=30)
+        ax.set_yticks(range(n), labels)
+        ax.set(xlabel="controller evolved on", ylabel="robot", title=f"Table 3.26 ({which})")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    loco_io.save_figure(fig, path, dpi=120, format="png")
+    plt.close(fig)
+
+
+def _invsin(run: _Run) -> dict:
+    out = run.out
+    params = _write_parameter_tables(out, "invsin_parameters", run.best, run.entries())
+    speeds, records = run.speeds(phases=True)
+    thesis = THESIS["3.28"]
+    _csv(
+        out / "table_3_28.csv",
+        ["entry", "mean_cm_s", "sd_cm_s", "thesis_mean_cm_s", "thesis_sd_cm_s", "failures"],
+        _speed_rows(speeds, thesis),
+    )
+    _speed_figure(out / "table_3_28.png", speeds, thesis, "Table 3.28: inverse sinusoid")
+    phases = {
+        k: {p: list(v) for p, v in phase_pairs(r[0].metrics).items()} for k, r in records.items()
+    }
+    _csv(
+        out / "invsin_phase_differences.csv",
+        ["robot", "pair", "mean_deg", "sd_deg"],
+        [
+            row
+            for k, d in phases.items()
+            for row in _phase_rows(k, {p: tuple(v) for p, v in d.items()})
+        ],
+    )
+    ours = {k: s["mean_cm_s"] for k, s in speeds.items()}
+    summary = _common_summary(run) | {
+        "parameter_tables": params,
+        "table_3_28": {k: speeds[k] | {"thesis": thesis.get(k)} for k in speeds},
+        "ordering": _ordering(ours, {k: v[0] for k, v in thesis.items()}),
+        "table_3_27": {
+            "thesis_values": "lost",
+            "pairs_rad": phases.get("quadropod", {}),
+        },
+        "phase_differences_rad": phases,
+        "thesis_text_phases_deg": {
+            "minibot head-tail": THESIS["invsin_minibot_phase_deg"],
+            "tripod m2 vs m1, m3": THESIS["invsin_tripod_m2_phase_deg"],
+        },
+    }
+    _json(out / "invsin_tables.json", summary)
+    return summary
+
+
+_BUILDERS = {"sine": _sine, "fourier": _fourier, "neural": _neural, "invsin": _invsin}
+
+
+def run_study(
+    study: str,
+    out_dir: str | Path,
+    settings: StudySettings,
+    engine,
+    configs: Sequence[str] = CONFIGURATIONS,
+    progress: bool = False,
+    log: Callable[[str], None] = print,
+) -> dict:
+    """Evolve every entry of ``study`` on ``configs``, evaluate the bests, write the tables.
+
+    Resumable: evolutions continue from their checkpoints, finished trials are read from
+    their caches (``out_dir/checkpoints``, ``out_dir/trials``). Returns the JSON summary
+    (also written to ``out_dir/<study>_tables.json``).
+    """
+    _entries(study)
+    bad = [c for c in configs if c not in CONFIGURATIONS]
+    if bad or not configs:
+        raise StudyError(
+            f"configurations {bad or list(configs)} are not among {', '.join(CONFIGURATIONS)}"
+        )
+    configs = tuple(c for c in CONFIGURATIONS if c in configs)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    loco_io.clean_stale_temporaries(out)
+    run = _Run(study, out, settings, engine, configs, progress, log)
+    if not run.entries():
+        raise StudyError(
+            f"study {study!r} has no entry on {', '.join(configs)} (its configurations: "
+            f"{', '.join(sorted({e.morphology for e in STUDIES[study]}))})"
+        )
+    t0 = time.perf_counter()
+    run.evolve_all()
+    summary = _BUILDERS[study](run)
+    summary["wall_time_s"] = time.perf_counter() - t0
+    _json(out / f"{study}_tables.json", summary)
+    return summary
+
+
+# ---------------------------------------------------------------------- command line
+def _configs_argument(text: str) -> tuple[str, ...]:
+    names = CONFIGURATIONS if text == "all" else tuple(t.strip() for t in text.split(",") if t)
+    bad = [n for n in names if n not in CONFIGURATIONS]
+    if bad or not names:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: configurations are 'all' or a comma list of {', '.join(CONFIGURATIONS)}"
+        )
+    return names
+
+
+def parser(study: str, description: str) -> argparse.ArgumentParser:
+    """The command line of a thesis-table example (engine flags included, Dask by default)."""
+    from cosim.learning.evaluation import add_engine_arguments
+
+    p = loco_io.ArgumentParser(description=description)
+    p.add_argument(
+        "--out", type=Path, default=None, help="output folder (default out/<study>/<mode>)"
+    )
+    p.add_argument("--short", action="store_true", help="CI mode: seconds (population 4, ...)")
+    p.add_argument(
+        "--configs",
+        type=_configs_argument,
+        default=CONFIGURATIONS,
+        help="'all' (default) or a comma list of " + ", ".join(CONFIGURATIONS),
+    )
+    p.add_argument(
+        "--generations",
+        type=loco_io.integer_argument(1),
+        default=None,
+        help=f"generations (full mode: {FULL_GENERATIONS}, R)",
+    )
+    p.add_argument(
+        "--population",
+        type=loco_io.integer_argument(3),
+        default=None,
+        help="population (full mode: 50, thesis)",
+    )
+    p.add_argument(
+        "--trials",
+        type=loco_io.integer_argument(1),
+        default=None,
+        help="evaluations of each best (full mode: 10, thesis)",
+    )
+    p.add_argument("--seed", type=loco_io.integer_argument(0), default=0, help="run seed (0)")
+    p.add_argument("--progress", action="store_true", help="progress bars")
+    add_engine_arguments(p, default="dask")
+    p.set_defaults(study=study)
+    return p
+
+
+def main(study: str, argv: Sequence[str] | None = None, description: str = "") -> int:
+    """Run a study from the command line; the exit status (2: bad input, nothing written)."""
+    from cosim.learning.evaluation import EvaluationError, engine_from_args
+
+    p = parser(study, description or f"thesis tables: {study}")
+    args = p.parse_args(argv)
+    settings = StudySettings.short(study) if args.short else StudySettings.full(study)
+    over = {
+        k: getattr(args, k)
+        for k in ("generations", "population", "trials")
+        if getattr(args, k) is not None
+    }
+    try:
+        settings = replace(settings, seed=args.seed, **over)
+        if 2 * settings.elites >= settings.population:
+            settings = replace(settings, elites=max(0, (settings.population - 1) // 2))
+    except StudyError as exc:
+        p.error(str(exc))
+    mode = "short" if args.short else "full"
+    out = args.out if args.out is not None else Path("out") / f"thesis_{study}" / mode
+    try:
+        loco_io.check_output_folder(out)
+    except loco_io.LocoIOError as exc:
+        p.error(str(exc))
+    engine = engine_from_args(p, args, progress=args.progress)
+    try:
+        with engine:
+            summary = run_study(study, out, settings, engine, args.configs, args.progress)
+    except (StudyError, EvolutionError, EvaluationError) as exc:
+        print(f"{p.prog}: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
+    print(f"{study}: tables in {out} ({summary['wall_time_s']:.0f} s on {summary['engine']})")
+    return 0
