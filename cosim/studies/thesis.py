@@ -97,9 +97,10 @@ class Entry:
         The thesis table of its best parameters (``""``: none).
     seeded : bool
         First generation only from random candidates faster than ``seed_speed``.
-    epoch : int
-        Independent run with the same settings (added to the run seed): the thesis's two
-        Lizard sine epochs.
+
+    Each entry's evolution seed is the run seed plus the entry's position in its study, so
+    the evolutions are independent (the second Lizard sine entry is the thesis's second,
+    otherwise identical epoch).
     """
 
     key: str
@@ -107,7 +108,6 @@ class Entry:
     morphology: str
     table: str = ""
     seeded: bool = False
-    epoch: int = 0
 
 
 STUDIES: dict[str, tuple[Entry, ...]] = {
@@ -117,7 +117,7 @@ STUDIES: dict[str, tuple[Entry, ...]] = {
         Entry("quadropod", "sinusoidal", "quadropod", "3.5"),
         Entry("ybot", "sinusoidal", "ybot", "3.6"),
         Entry("lizard", "sinusoidal", "lizard", "3.7"),
-        Entry("lizard_2", "sinusoidal", "lizard", "3.9", epoch=1),
+        Entry("lizard_2", "sinusoidal", "lizard", "3.9"),
     ),
     "fourier": (
         Entry("ffc_minibot", "ffc", "minibot", "3.14"),
@@ -253,7 +253,7 @@ class StudySettings:
         The best's trials start from joint angles perturbed within +- this, rad (R: 0.05);
         the evolution starts unperturbed.
     seed : int
-        Run seed (each entry adds its ``epoch``).
+        Run seed (each entry's evolution adds its position in the study).
     seed_speed : float
         Threshold of a seeded first generation, cm/s (R: 0.5; the thesis's is lost).
     max_seed_tries : int
@@ -370,7 +370,7 @@ def evolve_entry(
         population=settings.population,
         elites=settings.elites,
         generations=settings.generations,
-        seed=settings.seed + entry.epoch,
+        seed=settings.seed + STUDIES[study].index(entry),
         seed_threshold=threshold,
         max_seed_tries=max(settings.max_seed_tries, settings.population),
     )
@@ -536,9 +536,10 @@ def cell_verdict(records: Sequence, duration: float, settings: StudySettings) ->
 def cross_table(verdicts: dict[tuple[str, str], CellVerdict], configs: Sequence[str]) -> dict:
     """Table 3.26 from ``verdicts[(robot, controller)]``: cells, averages, stable count.
 
-    Averages are over every cell of the row / column (a N/A or U/P cell counts its measured
-    mean), as the thesis's averages include its N/A and U/P cells as 0 -- here too: an N/A or
-    U/P cell counts 0.
+    Averages are over all cells of a row / column with an N/A or U/P cell counted as 0, as
+    the thesis's (its Minibot row: (3.12 + 2.60 + 2.84 + 0 + 2.73) / 5 = 2.26).
+    ``stable_off_diagonal`` counts the cross-evaluations (robot != controller) that are
+    neither; ``rows_won_by_own_controller`` the robots fastest with their own controller.
     """
     rows = {}
     for robot in configs:
@@ -809,7 +810,7 @@ def _sine(run: _Run) -> dict:
         "table_3_11": {k: speeds[k] | {"thesis": thesis.get(k)} for k in speeds},
         "ordering": _ordering(ours, {k: v[0] for k, v in thesis.items()}),
         "lizard_note": "thesis: lizard = forward gait (4.57), lizard_2 = lateral gait (5.28), "
-        "two identical epochs; ours: two epochs (seed, seed + 1), direction_deg says where "
+        "two identical epochs; ours: two evolutions with different seeds, direction_deg says where "
         "each went",
     }
     _json(out / "sine_tables.json", summary)
@@ -1010,6 +1011,21 @@ def _invsin(run: _Run) -> dict:
 _BUILDERS = {"sine": _sine, "fourier": _fourier, "neural": _neural, "invsin": _invsin}
 
 
+def _check_configs(study: str, configs: Sequence[str]) -> tuple[str, ...]:
+    entries = _entries(study)
+    bad = [c for c in configs if c not in CONFIGURATIONS]
+    if bad or not configs:
+        raise StudyError(
+            f"configurations {bad or list(configs)} are not among {', '.join(CONFIGURATIONS)}"
+        )
+    if not any(e.morphology in configs for e in entries):
+        raise StudyError(
+            f"study {study!r} has no entry on {', '.join(configs)} (its configurations: "
+            f"{', '.join(sorted({e.morphology for e in entries}))})"
+        )
+    return tuple(c for c in CONFIGURATIONS if c in configs)
+
+
 def run_study(
     study: str,
     out_dir: str | Path,
@@ -1025,22 +1041,11 @@ def run_study(
     their caches (``out_dir/checkpoints``, ``out_dir/trials``). Returns the JSON summary
     (also written to ``out_dir/<study>_tables.json``).
     """
-    _entries(study)
-    bad = [c for c in configs if c not in CONFIGURATIONS]
-    if bad or not configs:
-        raise StudyError(
-            f"configurations {bad or list(configs)} are not among {', '.join(CONFIGURATIONS)}"
-        )
-    configs = tuple(c for c in CONFIGURATIONS if c in configs)
+    configs = _check_configs(study, configs)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     loco_io.clean_stale_temporaries(out)
     run = _Run(study, out, settings, engine, configs, progress, log)
-    if not run.entries():
-        raise StudyError(
-            f"study {study!r} has no entry on {', '.join(configs)} (its configurations: "
-            f"{', '.join(sorted({e.morphology for e in STUDIES[study]}))})"
-        )
     t0 = time.perf_counter()
     run.evolve_all()
     summary = _BUILDERS[study](run)
@@ -1122,7 +1127,8 @@ def main(study: str, argv: Sequence[str] | None = None, description: str = "") -
     out = args.out if args.out is not None else Path("out") / f"thesis_{study}" / mode
     try:
         loco_io.check_output_folder(out)
-    except loco_io.LocoIOError as exc:
+        _check_configs(study, args.configs)
+    except (loco_io.LocoIOError, StudyError) as exc:
         p.error(str(exc))
     engine = engine_from_args(p, args, progress=args.progress)
     try:
