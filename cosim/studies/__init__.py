@@ -12,7 +12,18 @@ The engine (:mod:`cosim`) never imports this package.
 """
 
 from .paper import ChainSetup, body_reference_lags, convergence_trial, delay_trial, joint_phases
-from .thesis import STUDIES, StudySettings, run_study
+
+_THESIS = ("STUDIES", "StudySettings", "run_study")
+
+
+def __getattr__(name: str):
+    # the thesis study loads lazily, so ``python -m cosim.studies.thesis`` runs it cleanly
+    if name in _THESIS:
+        from . import thesis
+
+        return getattr(thesis, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "STUDIES",

@@ -1106,36 +1106,57 @@ def parser(study: str, description: str) -> argparse.ArgumentParser:
 
 
 def main(study: str, argv: Sequence[str] | None = None, description: str = "") -> int:
-    """Run a study from the command line; the exit status (2: bad input, nothing written)."""
+    """Run a study (or ``"all"`` of them, one after the other) from the command line.
+
+    Returns the exit status (2: bad input, reported in one line before anything is written).
+    With ``study="all"`` each study writes into ``<out>/<study>`` and a study without an
+    entry on ``--configs`` (Fourier on the Tripod) is skipped.
+    """
     from cosim.learning.evaluation import EvaluationError, engine_from_args
 
     p = parser(study, description or f"thesis tables: {study}")
     args = p.parse_args(argv)
-    settings = StudySettings.short(study) if args.short else StudySettings.full(study)
+    studies = list(STUDIES) if study == "all" else [study]
+    mode = "short" if args.short else "full"
+    out = args.out if args.out is not None else Path("out") / f"thesis_{study}" / mode
     over = {
         k: getattr(args, k)
         for k in ("generations", "population", "trials")
         if getattr(args, k) is not None
     }
-    try:
-        settings = replace(settings, seed=args.seed, **over)
-        if 2 * settings.elites >= settings.population:
-            settings = replace(settings, elites=max(0, (settings.population - 1) // 2))
-    except StudyError as exc:
-        p.error(str(exc))
-    mode = "short" if args.short else "full"
-    out = args.out if args.out is not None else Path("out") / f"thesis_{study}" / mode
+    plan = []
     try:
         loco_io.check_output_folder(out)
-        _check_configs(study, args.configs)
+        for name in studies:
+            settings = StudySettings.short(name) if args.short else StudySettings.full(name)
+            settings = replace(settings, seed=args.seed, **over)
+            if 2 * settings.elites >= settings.population:
+                settings = replace(settings, elites=(settings.population - 1) // 2)
+            if study == "all" and not any(e.morphology in args.configs for e in STUDIES[name]):
+                continue
+            _check_configs(name, args.configs)
+            plan.append((name, settings, out / name if study == "all" else out))
     except (loco_io.LocoIOError, StudyError) as exc:
         p.error(str(exc))
     engine = engine_from_args(p, args, progress=args.progress)
     try:
         with engine:
-            summary = run_study(study, out, settings, engine, args.configs, args.progress)
+            for name, settings, folder in plan:
+                summary = run_study(name, folder, settings, engine, args.configs, args.progress)
+                print(
+                    f"{name}: tables in {folder} ({summary['wall_time_s']:.0f} s on "
+                    f"{summary['engine']})"
+                )
     except (StudyError, EvolutionError, EvaluationError) as exc:
         print(f"{p.prog}: error: {str(exc).splitlines()[0]}", file=sys.stderr)
         return 2
-    print(f"{study}: tables in {out} ({summary['wall_time_s']:.0f} s on {summary['engine']})")
     return 0
+
+
+if __name__ == "__main__":  # python -m cosim.studies.thesis {sine,fourier,neural,invsin,all} ...
+    if len(sys.argv) < 2 or sys.argv[1] not in (*STUDIES, "all"):
+        sys.exit(
+            f"usage: python -m cosim.studies.thesis {{{','.join(STUDIES)},all}} [flags] "
+            "(--help after the study lists them)"
+        )
+    sys.exit(main(sys.argv[1], sys.argv[2:]))

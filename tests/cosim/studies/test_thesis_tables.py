@@ -245,3 +245,38 @@ def test_a_study_without_entries_on_the_configs_is_refused(tmp_path, capsys):
         thesis.main("fourier", argv)
     assert exc.value.code == 2 and "no entry on tripod" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_all_studies_in_one_command(tmp_path):
+    argv = ["--short", "--out", str(tmp_path), "--engine", "serial", "--configs", "minibot"]
+    assert thesis.main("all", argv) == 0
+    for study, table in (
+        ("sine", "table_3_11.csv"),
+        ("fourier", "fourier_speeds.csv"),
+        ("neural", "table_3_26.csv"),
+        ("invsin", "table_3_28.csv"),
+    ):
+        assert (tmp_path / study / table).stat().st_size > 50, study
+    s = json.loads((tmp_path / "fourier" / "fourier_tables.json").read_text())
+    assert list(s["speeds"]) == ["ffc_minibot", "tfc_minibot"]  # the Minibot's entries only
+
+
+def test_python_m_entry_answers_help():
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-W",
+            "error::RuntimeWarning",
+            "-m",
+            "cosim.studies.thesis",
+            "all",
+            "--help",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 0 and "--configs" in done.stdout and "--scheduler" in done.stdout
