@@ -402,45 +402,68 @@ def evolve_entry(
 def evaluate_trials(
     controller: str,
     morphology: str,
-    params: Sequence[float],
+    params: Sequence[float] | Sequence[Sequence[float]],
     settings: StudySettings,
     engine,
-    cache: str | Path | None = None,
+    cache: str | Path | Sequence[str | Path | None] | None = None,
     phases: bool = False,
+    index: int | Sequence[int] = 0,
 ) -> list:
     """``settings.trials`` evaluations of ``params`` (perturbed starts), as records.
 
-    Trial ``t`` is the candidate ``(settings.seed, generation 0, index 0, trial t)``: the same
-    perturbed starts for every cell (common random numbers), the same records on any engine.
+    Trial ``t`` is the candidate ``(settings.seed, generation 0, index, trial t)``: its start
+    perturbation depends on that identity only, so the records are the same on any engine.
     With ``cache`` the records are kept in that JSON file and reused when the controller,
     morphology, parameters and settings are the same.
+
+    Several cells of one robot and controller kind (the cross-evaluation's row) are one
+    batch: ``params`` a list of vectors, ``cache`` and ``index`` one per vector; the result
+    is then a list of record lists, the cached cells read back, the others evaluated
+    together.
     """
     from cosim.learning.evaluation import Candidate, EvaluationRecord
 
-    key = {
-        "controller": controller,
-        "morphology": morphology,
-        "params": [float(p) for p in params],
-        "duration": settings.eval_duration,
-        "trials": settings.trials,
-        "start_spread": settings.start_spread,
-        "seed": settings.seed,
-        "phases": phases,
-    }
-    path = None if cache is None else Path(cache)
-    if path is not None and path.exists():
-        saved = loco_io.read_json(path, "trial cache", StudyError)
-        if saved.get("key") == key:
-            return [EvaluationRecord.from_dict(r) for r in saved["records"]]
-    task = _task(controller, morphology, settings.eval_duration, settings.start_spread, phases)
-    cands = [
-        Candidate(tuple(key["params"]), settings.seed, 0, 0, t) for t in range(settings.trials)
-    ]
-    records = engine.evaluate(task, cands, desc=f"{controller} on {morphology}")
-    if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        loco_io.write_json(path, {"key": key, "records": [r.to_dict() for r in records]})
-    return records
+    many = bool(len(params)) and isinstance(params[0], Sequence | np.ndarray)
+    vectors = list(params) if many else [params]
+    caches = list(cache) if many and cache is not None else [cache] * len(vectors)
+    indices = [int(i) for i in index] if not isinstance(index, int) else [index] * len(vectors)
+    if not (len(caches) == len(indices) == len(vectors)):
+        raise StudyError("evaluate_trials: one cache and one index per parameter vector")
+    out: list[list | None] = [None] * len(vectors)
+    keys = []
+    for k, (vec, path) in enumerate(zip(vectors, caches, strict=True)):
+        key = {
+            "controller": controller,
+            "morphology": morphology,
+            "params": [float(p) for p in vec],
+            "index": indices[k],
+            "duration": settings.eval_duration,
+            "trials": settings.trials,
+            "start_spread": settings.start_spread,
+            "seed": settings.seed,
+            "phases": phases,
+        }
+        keys.append(key)
+        if path is not None and Path(path).exists():
+            saved = loco_io.read_json(path, "trial cache", StudyError)
+            if saved.get("key") == key:
+                out[k] = [EvaluationRecord.from_dict(r) for r in saved["records"]]
+    todo = [k for k in range(len(vectors)) if out[k] is None]
+    if todo:
+        task = _task(controller, morphology, settings.eval_duration, settings.start_spread, phases)
+        cands = [
+            Candidate(tuple(keys[k]["params"]), settings.seed, 0, indices[k], t)
+            for k in todo
+            for t in range(settings.trials)
+        ]
+        records = engine.evaluate(task, cands, desc=f"{controller} on {morphology}")
+        for j, k in enumerate(todo):
+            out[k] = records[j * settings.trials : (j + 1) * settings.trials]
+            if caches[k] is not None:
+                path = Path(caches[k])
+                path.parent.mkdir(parents=True, exist_ok=True)
+                loco_io.write_json(path, {"key": keys[k], "records": [r.to_dict() for r in out[k]]})
+    return out if many else out[0]
 
 
 # ---------------------------------------------------------------------- table builders
@@ -749,16 +772,33 @@ class _Run:
                 f"{b['evaluations']} evaluations ({b['wall_time_s']:.0f} s here)"
             )
 
+    def cache(self, e: Entry, robot: str) -> Path:
+        return self.out / "trials" / f"{self.study}_{e.key}_on_{robot}.json"
+
     def trials(self, e: Entry, robot: str, phases: bool = False) -> list:
-        cache = self.out / "trials" / f"{self.study}_{e.key}_on_{robot}.json"
+        params = self.best[e.key]["params"]
         return evaluate_trials(
             e.controller,
             robot,
-            self.best[e.key]["params"],
+            params,
             self.settings,
             self.engine,
-            cache,
+            self.cache(e, robot),
             phases,
+            STUDIES[self.study].index(e),
+        )
+
+    def row(self, robot: str, entries: Sequence[Entry], phases: bool = False) -> list[list]:
+        """Every entry's best on ``robot`` as one batch (one controller kind)."""
+        return evaluate_trials(
+            entries[0].controller,
+            robot,
+            [self.best[e.key]["params"] for e in entries],
+            self.settings,
+            self.engine,
+            [self.cache(e, robot) for e in entries],
+            phases,
+            [STUDIES[self.study].index(e) for e in entries],
         )
 
     def speeds(self, phases: bool = False) -> tuple[dict[str, dict], dict[str, list]]:
@@ -855,9 +895,9 @@ def _neural(run: _Run) -> dict:
     entries = {e.key: e for e in run.entries()}
     verdicts: dict[tuple[str, str], CellVerdict] = {}
     records: dict[tuple[str, str], list] = {}
-    for robot in run.configs:
-        for ctrl in run.configs:
-            rec = run.trials(entries[ctrl], robot, phases=True)
+    for robot in run.configs:  # one batch per robot: its five controllers x the trials
+        row = run.row(robot, [entries[c] for c in run.configs], phases=True)
+        for ctrl, rec in zip(run.configs, row, strict=True):
             records[(robot, ctrl)] = rec
             verdicts[(robot, ctrl)] = cell_verdict(rec, s.eval_duration, s)
     table = cross_table(verdicts, run.configs)
