@@ -33,7 +33,7 @@ import re
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +58,7 @@ __all__ = [
     "main",
     "parameter_table",
     "phase_pairs",
+    "phase_table",
     "run_study",
     "sine_phase_differences",
     "speed_summary",
@@ -261,6 +262,12 @@ class StudySettings:
     phase_sd_max : float
         A trial's phase is unstable when the SD of any module pair's phase difference is
         above this, rad (R: 0.5; the thesis's threshold is lost).
+    phase_settle : float
+        The phase analysis starts this long into a trial, s (R: 10 s; the thesis's
+        morphology-dependent gaits settle within the first 5-10 s).
+    min_amplitude : float
+        A module oscillating less than this (rad) has no meaningful phase: its pairs are left
+        out of the unstable-phase rule and marked in the phase tables (R: 0.05 rad).
     min_fraction : float
         N/A and U/P apply when at least this fraction of the trials tipped over / were
         unstable (thesis: 4 of 10).
@@ -277,6 +284,8 @@ class StudySettings:
     seed_speed: float = 0.5
     max_seed_tries: int = 1000
     phase_sd_max: float = 0.5
+    phase_settle: float = 10.0
+    min_amplitude: float = 0.05
     min_fraction: float = 0.4
 
     def __post_init__(self) -> None:
@@ -287,6 +296,11 @@ class StudySettings:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise StudyError(f"StudySettings.{name} must be > 0, got {v!r}")
+        if not (self.phase_settle >= 0 and self.min_amplitude >= 0):
+            raise StudyError(
+                f"StudySettings needs phase_settle >= 0 ({self.phase_settle}) and "
+                f"min_amplitude >= 0 ({self.min_amplitude})"
+            )
         if not 0 < self.min_fraction <= 1:
             raise StudyError(f"StudySettings.min_fraction must be in (0, 1]: {self.min_fraction}")
 
@@ -309,6 +323,7 @@ class StudySettings:
             trials=2,
             seed_speed=0.01,
             max_seed_tries=40,
+            phase_settle=0.25,
         )
 
     @property
@@ -324,22 +339,23 @@ def _entries(study: str) -> tuple[Entry, ...]:
 
 
 # ---------------------------------------------------------------------- tasks and runs
-def _gait_spec(controller: str, morphology: str, duration: float, spread: float, phases: bool):
+def _gait_spec(controller: str, morphology: str, duration: float, spread: float, settle=None):
     from cosim.learning.evaluation import GaitSpec
 
-    have = {f.name for f in fields(GaitSpec)}
-    extra: dict[str, Any] = {}
-    if "start_spread" in have:
-        extra["start_spread"] = spread
-    if "phase_metrics" in have:
-        extra["phase_metrics"] = phases
-    return GaitSpec(morphology=morphology, controller=controller, duration=duration, **extra)
+    phases = {} if settle is None else {"phase_metrics": True, "phase_settle": settle}
+    return GaitSpec(
+        morphology=morphology,
+        controller=controller,
+        duration=duration,
+        start_spread=spread,
+        **phases,
+    )
 
 
-def _task(controller: str, morphology: str, duration: float, spread=0.0, phases=False):
+def _task(controller: str, morphology: str, duration: float, spread=0.0, settle=None):
     from cosim.learning.evaluation import GaitTask
 
-    return GaitTask.build(_gait_spec(controller, morphology, duration, spread, phases))
+    return GaitTask.build(_gait_spec(controller, morphology, duration, spread, settle))
 
 
 def evolve_entry(
@@ -450,7 +466,13 @@ def evaluate_trials(
                 out[k] = [EvaluationRecord.from_dict(r) for r in saved["records"]]
     todo = [k for k in range(len(vectors)) if out[k] is None]
     if todo:
-        task = _task(controller, morphology, settings.eval_duration, settings.start_spread, phases)
+        settle = settings.phase_settle if phases else None
+        if phases and not settle < settings.eval_duration:
+            raise StudyError(
+                f"StudySettings.phase_settle ({settle} s) must be shorter than the trials "
+                f"(eval_duration {settings.eval_duration} s)"
+            )
+        task = _task(controller, morphology, settings.eval_duration, settings.start_spread, settle)
         cands = [
             Candidate(tuple(keys[k]["params"]), settings.seed, 0, indices[k], t)
             for k in todo
@@ -490,24 +512,34 @@ def speed_summary(records: Sequence, duration: float) -> dict:
     }
 
 
-def phase_pairs(metrics: dict) -> dict[str, tuple[float, float]]:
+def phase_pairs(metrics: dict, min_amplitude: float = 0.0) -> dict | None:
     """Per module pair ``"a-b"``: (mean, SD) of the phase difference, rad, from a record.
 
-    Reads the task's ``phase_pairs`` metric (``GaitSpec.phase_metrics``); empty when the
-    record has none.
+    Reads the task's ``phase`` metric (``GaitSpec.phase_metrics``); pairs with a module
+    oscillating less than ``min_amplitude`` (rad) are left out. ``None`` when the trial has
+    no phase measurement (no steady oscillation of two periods after the settling time);
+    ``{}`` when the record has no ``phase`` metric at all.
     """
-    raw = metrics.get("phase_pairs") or {}
+    if "phase" not in metrics:
+        return {}
+    phase = metrics["phase"]
+    if phase is None:
+        return None
+    amp = phase.get("amplitude_rad", {})
     out = {}
-    for k, v in raw.items():
-        if isinstance(v, dict):
-            out[k] = (float(v["mean"]), float(v["sd"]))
-        else:
-            out[k] = (float(v[0]), float(v[1]))
+    for k, v in phase["pairs"].items():
+        a, b = k.split("-", 1)
+        if min(amp.get(a, math.inf), amp.get(b, math.inf)) < min_amplitude:
+            continue
+        out[k] = (float(v["mean_rad"]), float(v["sd_rad"]))
     return out
 
 
 def _tipped(record) -> bool:
-    return record.failure_kind == "fell" or record.metrics.get("tipped_at_s") is not None
+    m = record.metrics
+    return (
+        record.failure_kind == "fell" or bool(m.get("tipped")) or m.get("tipped_at_s") is not None
+    )
 
 
 @dataclass(frozen=True)
@@ -518,8 +550,9 @@ class CellVerdict:
     ----------
     status : str
         ``"N/A"`` when at least ``min_count`` trials tipped over (or failed otherwise),
-        else ``"U/P"`` when at least ``min_count`` trials had a module pair whose phase
-        difference's SD is above ``phase_sd_max``, else ``"ok"``.
+        else ``"U/P"`` when at least ``min_count`` trials had a module pair (both modules
+        oscillating at least ``min_amplitude``) whose phase difference's SD is above
+        ``phase_sd_max``, or no measurable steady oscillation, else ``"ok"``.
     mean_cm_s, sd_cm_s : float
         Speed over the trials (reported for every status).
     tipped, unstable : int
@@ -544,8 +577,8 @@ def cell_verdict(records: Sequence, duration: float, settings: StudySettings) ->
     tipped = sum(1 for r in records if _tipped(r) or (not r.ok and r.failure_kind != "fell"))
     unstable = 0
     for r in records:
-        pairs = phase_pairs(r.metrics)
-        if pairs and max(sd for _, sd in pairs.values()) > settings.phase_sd_max:
+        pairs = phase_pairs(r.metrics, settings.min_amplitude)
+        if pairs is None or (pairs and max(sd for _, sd in pairs.values()) > settings.phase_sd_max):
             unstable += 1
     if tipped >= settings.min_count:
         status = "N/A"
@@ -740,10 +773,42 @@ def _write_parameter_tables(out: Path, stem: str, best: dict[str, dict], entries
     return tables
 
 
-def _phase_rows(key: str, pairs: dict[str, tuple[float, float]]) -> list[list]:
+def phase_table(metrics: dict, min_amplitude: float = 0.0) -> dict:
+    """One trial's phase table: per module pair the mean and SD of the phase difference.
+
+    Returns
+    -------
+    dict
+        ``pairs``: ``{"a-b": {"mean_rad", "sd_rad", "moving"}}`` (``moving``: both modules
+        oscillate at least ``min_amplitude`` rad; the others' phases mean little),
+        ``frequency_hz`` of the gait, ``note`` (why there are no pairs, or ``None``).
+    """
+    phase = metrics.get("phase")
+    if not phase:
+        note = metrics.get("phase_note") or "no phase measurement in the record"
+        return {"pairs": {}, "frequency_hz": None, "note": note}
+    kept = phase_pairs(metrics, min_amplitude) or {}
+    pairs = {
+        k: {"mean_rad": v["mean_rad"], "sd_rad": v["sd_rad"], "moving": k in kept}
+        for k, v in phase["pairs"].items()
+    }
+    return {"pairs": pairs, "frequency_hz": phase.get("frequency_hz"), "note": None}
+
+
+def _phase_rows(key: str, table: dict) -> list[list]:
     return [
-        [key, p, f"{math.degrees(m):.2f}", f"{math.degrees(s):.2f}"] for p, (m, s) in pairs.items()
+        [
+            key,
+            p,
+            f"{math.degrees(v['mean_rad']):.2f}",
+            f"{math.degrees(v['sd_rad']):.2f}",
+            int(v["moving"]),
+        ]
+        for p, v in table["pairs"].items()
     ]
+
+
+_PHASE_HEADER = ["robot", "pair", "mean_deg", "sd_deg", "both_moving"]
 
 
 # ---------------------------------------------------------------------- the studies
@@ -945,15 +1010,15 @@ def _neural(run: _Run) -> dict:
     ):
         if robot not in run.configs:
             continue
-        pairs = phase_pairs(records[(robot, robot)][0].metrics)
+        t = phase_table(records[(robot, robot)][0].metrics, s.min_amplitude)
         phase_tables[robot] = {
             "thesis_table": tab,
             "thesis_values": "lost" if tab else "none (text only, values lost)",
             "trial": 0,
-            "pairs_rad": {k: list(v) for k, v in pairs.items()},
+            **t,
         }
-        phase_rows += _phase_rows(robot, pairs)
-    _csv(out / "neural_phase_differences.csv", ["robot", "pair", "mean_deg", "sd_deg"], phase_rows)
+        phase_rows += _phase_rows(robot, t)
+    _csv(out / "neural_phase_differences.csv", _PHASE_HEADER, phase_rows)
     summary = _common_summary(run) | {
         "table_3_26": table,
         "thesis_3_26": {
@@ -1017,28 +1082,19 @@ def _invsin(run: _Run) -> dict:
         _speed_rows(speeds, thesis),
     )
     _speed_figure(out / "table_3_28.png", speeds, thesis, "Table 3.28: inverse sinusoid")
-    phases = {
-        k: {p: list(v) for p, v in phase_pairs(r[0].metrics).items()} for k, r in records.items()
-    }
+    phases = {k: phase_table(r[0].metrics, run.settings.min_amplitude) for k, r in records.items()}
     _csv(
         out / "invsin_phase_differences.csv",
-        ["robot", "pair", "mean_deg", "sd_deg"],
-        [
-            row
-            for k, d in phases.items()
-            for row in _phase_rows(k, {p: tuple(v) for p, v in d.items()})
-        ],
+        _PHASE_HEADER,
+        [row for k, t in phases.items() for row in _phase_rows(k, t)],
     )
     ours = {k: s["mean_cm_s"] for k, s in speeds.items()}
     summary = _common_summary(run) | {
         "parameter_tables": params,
         "table_3_28": {k: speeds[k] | {"thesis": thesis.get(k)} for k in speeds},
         "ordering": _ordering(ours, {k: v[0] for k, v in thesis.items()}),
-        "table_3_27": {
-            "thesis_values": "lost",
-            "pairs_rad": phases.get("quadropod", {}),
-        },
-        "phase_differences_rad": phases,
+        "table_3_27": {"thesis_values": "lost", "trial": 0, **phases.get("quadropod", {})},
+        "phase_tables": phases,
         "thesis_text_phases_deg": {
             "minibot head-tail": THESIS["invsin_minibot_phase_deg"],
             "tripod m2 vs m1, m3": THESIS["invsin_tripod_m2_phase_deg"],

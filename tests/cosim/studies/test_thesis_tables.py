@@ -25,12 +25,27 @@ from cosim.studies.thesis import (
 SETTINGS = StudySettings()  # full mode: 10 trials, N/A and U/P at 4 of 10
 
 
-def _record(trial, distance, *, fell=False, tipped_at=None, sd=0.1, failure=None):
+def _phase(sd, amplitude=0.4):
+    # the gait task's "phase" metric (GaitSpec.phase_metrics, phases.phase_statistics)
+    return {
+        "pairs": {
+            "m1-m2": {"mean_rad": 1.0, "sd_rad": sd},
+            "m1-m3": {"mean_rad": 2.0, "sd_rad": 0.05},
+            "m2-m3": {"mean_rad": 1.0, "sd_rad": 0.05},
+        },
+        "amplitude_rad": {"m1": 0.4, "m2": amplitude, "m3": 0.4},
+        "frequency_hz": 1.2,
+        "window_s": [10.0, 100.0],
+    }
+
+
+def _record(trial, distance, *, fell=False, tipped_at=None, sd=0.1, failure=None, phase=...):
     metrics = {
         "distance_m": distance,
         "displacement_m": [distance, 0.0, 0.0],
+        "tipped": tipped_at is not None or fell,
         "tipped_at_s": tipped_at,
-        "phase_pairs": {"m1-m2": {"mean": 1.0, "sd": sd}, "m1-m3": {"mean": 2.0, "sd": 0.05}},
+        "phase": _phase(sd) if phase is ... else phase,
     }
     if fell:
         failure = "fell: the robot ended flipped"
@@ -78,6 +93,24 @@ def test_unstable_phase_rule_and_precedence():
     # tipping over is checked first
     both = _cell(n_tipped=4, n_unstable=6)
     assert cell_verdict(both, 100.0, SETTINGS).status == "N/A"
+
+
+def test_still_modules_and_missing_phases():
+    # a module that hardly moves (amplitude under min_amplitude) has no phase worth judging
+    still = [_record(t, 0.3, phase=_phase(1.5, amplitude=0.01)) for t in range(10)]
+    assert cell_verdict(still, 100.0, SETTINGS).status == "ok"
+    assert not thesis.phase_table(still[0].metrics, SETTINGS.min_amplitude)["pairs"]["m1-m2"][
+        "moving"
+    ]
+    assert thesis.phase_pairs(still[0].metrics, SETTINGS.min_amplitude) == {"m1-m3": (2.0, 0.05)}
+    # no measurable steady oscillation (phase None) counts as unstable
+    none = [_record(t, 0.3, phase=None if t < 4 else ...) for t in range(10)]
+    assert cell_verdict(none, 100.0, SETTINGS).status == "U/P"
+    # a record without any phase metric (phases not asked for) is not judged
+    bare = [_record(t, 0.3) for t in range(10)]
+    for r in bare:
+        del r.metrics["phase"]
+    assert cell_verdict(bare, 100.0, SETTINGS).unstable == 0
 
 
 def test_speed_is_mean_and_sample_sd_with_failures_as_zero():
@@ -148,28 +181,33 @@ def _rows(path):
 
 def test_sine_short_mode_on_a_dask_cluster_and_resume(tmp_path, load_example):
     ex = load_example("80_thesis_sine_tables.py")
-    argv = ["--short", "--out", str(tmp_path), "--engine", "dask", "--workers", "2"]
-    assert ex.main(argv) == 0
+    argv = ["--short", "--out", str(tmp_path), "--configs", "ybot,lizard"]
+    assert ex.main([*argv, "--engine", "dask", "--workers", "2"]) == 0
     rows = _rows(tmp_path / "table_3_11.csv")
-    assert [r["entry"] for r in rows] == [*CONFIGURATIONS, "lizard_2"]
-    assert rows[3]["thesis_mean_cm_s"] == "6.23" and rows[5]["thesis_mean_cm_s"] == "5.28"
+    assert [r["entry"] for r in rows] == ["ybot", "lizard", "lizard_2"]
+    assert [r["thesis_mean_cm_s"] for r in rows] == ["6.23", "4.57", "5.28"]
     assert all(float(r["mean_cm_s"]) >= 0 for r in rows)
     summary = json.loads((tmp_path / "sine_tables.json").read_text())
-    assert (
-        summary["best"]["ybot"]["evaluations"] == 4 and len(summary["best"]["ybot"]["params"]) == 13
-    )
-    assert len(summary["best"]["lizard"]["params"]) == 19
-    assert summary["best"]["lizard"]["params"] != summary["best"]["lizard_2"]["params"]
-    assert "ours_fastest_first" in summary["ordering"]
+    assert summary["engine"].startswith("dask") or "LocalCluster" in summary["engine"]
+    best = summary["best"]
+    assert best["ybot"]["evaluations"] == 4 and len(best["ybot"]["params"]) == 13
+    assert len(best["lizard"]["params"]) == 19
+    assert best["lizard"]["seed"] != best["lizard_2"]["seed"]  # two independent epochs
+    assert best["lizard"]["params"] != best["lizard_2"]["params"]
+    assert set(summary["ordering"]["ours_fastest_first"]) == {"ybot", "lizard", "lizard_2"}
     params = _rows(tmp_path / "sine_parameters.csv")
     assert sum(1 for r in params if r["entry"] == "ybot") == 13
+    assert len(summary["phase_differences_rad"]["lizard"]) == 15  # Table 3.8: 6 modules
     assert (tmp_path / "table_3_11.png").stat().st_size > 5000
-    trials = json.loads((tmp_path / "trials" / "sine_ybot_on_ybot.json").read_text())
-    assert [r["trial"] for r in trials["records"]] == [0, 1]
-    # resume: everything is read back (serial engine now), the tables are the same
-    before = (tmp_path / "table_3_11.csv").read_text()
-    assert ex.main(["--short", "--out", str(tmp_path), "--engine", "serial"]) == 0
+    cache = tmp_path / "trials" / "sine_ybot_on_ybot.json"
+    recs = json.loads(cache.read_text())["records"]
+    assert [r["trial"] for r in recs] == [0, 1]
+    assert recs[0]["metrics"]["start_angles_rad"] != recs[1]["metrics"]["start_angles_rad"]
+    # resume on another engine: evolutions and trials are read back, the tables are the same
+    before, stamp = (tmp_path / "table_3_11.csv").read_text(), cache.stat().st_mtime_ns
+    assert ex.main([*argv, "--engine", "serial"]) == 0
     assert (tmp_path / "table_3_11.csv").read_text() == before
+    assert cache.stat().st_mtime_ns == stamp
 
 
 def test_fourier_short_mode(tmp_path, load_example):
@@ -204,6 +242,14 @@ def test_neural_short_mode_cross_evaluation(tmp_path, load_example):
     assert {r["thesis_mean_cm_s"] for r in rows} >= {"N/A", "U/P", "5.92"}
     assert set(s["phase_tables"]) == set(CONFIGURATIONS)
     assert s["phase_tables"]["tripod"]["thesis_table"] == "3.23"
+    # the trials carry the gait task's table metrics: perturbed starts, tipping, phases
+    trials = json.loads((tmp_path / "trials" / "neural_tripod_on_ybot.json").read_text())
+    recs = trials["records"]
+    assert [r["index"] for r in recs] == [1, 1] and [r["trial"] for r in recs] == [0, 1]
+    for r in recs:
+        assert "tipped_at_s" in r["metrics"] and "phase" in r["metrics"]
+    a, b = (r["metrics"]["start_angles_rad"] for r in recs)
+    assert a != b and max(map(abs, a + b)) <= 0.05
 
 
 def test_invsin_short_mode_on_two_configurations(tmp_path, load_example):
@@ -217,7 +263,8 @@ def test_invsin_short_mode_on_two_configurations(tmp_path, load_example):
     ]
     s = json.loads((tmp_path / "invsin_tables.json").read_text())
     assert all(len(b["params"]) == 4 for b in s["best"].values())
-    assert "pairs_rad" in s["table_3_27"]
+    assert {"pairs", "note", "trial"} <= set(s["table_3_27"])
+    assert s["best"]["quadropod"]["names"] == ["A", "O", "f", "delta"]
 
 
 @pytest.mark.parametrize(
