@@ -55,6 +55,7 @@ __all__ = [
     "cross_table",
     "evaluate_trials",
     "evolve_entry",
+    "lizard_gait",
     "main",
     "parameter_table",
     "phase_pairs",
@@ -676,6 +677,39 @@ def sine_phase_differences(names: Sequence[str], values: Sequence[float]) -> dic
     return out
 
 
+def _lizard_axis_deg() -> float:
+    """Direction of the Lizard's spine (rear hub -> front hub) at its start pose, degrees."""
+    from multibody import build_robot, load_morphology
+
+    sim = build_robot(load_morphology("lizard"))
+    sim.reset()
+    pos = {}
+    for i, name in enumerate(sim.body_names):
+        for hub in ("hub_front", "hub_rear"):
+            if hub in name.split("+") or f"{hub}.a" in name.split("+"):
+                pos[hub] = sim.body_pose(i)[1]
+    d = pos["hub_front"] - pos["hub_rear"]
+    return math.degrees(math.atan2(d[1], d[0]))
+
+
+def lizard_gait(direction_deg: float | None, axis_deg: float | None = None) -> str | None:
+    """``"forward"`` / ``"backward"`` (within 45 deg of the spine axis) or ``"lateral"``.
+
+    ``direction_deg`` is a displacement's direction (world frame); ``axis_deg`` the spine's
+    (rear -> front hub, default: the built Lizard's at its start pose). The thesis's two
+    Lizard sine gaits (Table 3.11) are a forward and a lateral one.
+    """
+    if direction_deg is None:
+        return None
+    axis = _lizard_axis_deg() if axis_deg is None else axis_deg
+    rel = (direction_deg - axis + 180.0) % 360.0 - 180.0
+    if abs(rel) <= 45.0:
+        return "forward"
+    if abs(rel) >= 135.0:
+        return "backward"
+    return "lateral"
+
+
 def _ordering(ours: dict[str, float], thesis: dict[str, float]) -> dict:
     keys = [k for k in thesis if k in ours and thesis[k] is not None]
     o = sorted(keys, key=lambda k: -ours[k])
@@ -909,14 +943,21 @@ def _sine(run: _Run) -> dict:
     )
     _speed_figure(out / "table_3_11.png", speeds, thesis, "Table 3.11: sinusoidal controller")
     ours = {k: s["mean_cm_s"] for k, s in speeds.items()}
+    gaits = {
+        e.key: lizard_gait(speeds[e.key]["direction_deg"])
+        for e in entries
+        if e.morphology == "lizard"
+    }
     summary = _common_summary(run) | {
         "parameter_tables": params,
         "phase_differences_rad": phases,
         "table_3_11": {k: speeds[k] | {"thesis": thesis.get(k)} for k in speeds},
         "ordering": _ordering(ours, {k: v[0] for k, v in thesis.items()}),
-        "lizard_note": "thesis: lizard = forward gait (4.57), lizard_2 = lateral gait (5.28), "
-        "two identical epochs; ours: two evolutions with different seeds, direction_deg says where "
-        "each went",
+        "lizard_gaits": gaits,
+        "lizard_note": "thesis: two identical epochs gave a forward gait (4.57 cm/s, row "
+        "'lizard') and a lateral one (5.28, row 'lizard_2'); ours: two evolutions with "
+        "different seeds, each classified by its trial-0 displacement against the spine "
+        "axis (lizard_gaits)",
     }
     _json(out / "sine_tables.json", summary)
     return summary

@@ -198,6 +198,8 @@ def test_sine_short_mode_on_a_dask_cluster_and_resume(tmp_path, load_example):
     params = _rows(tmp_path / "sine_parameters.csv")
     assert sum(1 for r in params if r["entry"] == "ybot") == 13
     assert len(summary["phase_differences_rad"]["lizard"]) == 15  # Table 3.8: 6 modules
+    assert set(summary["lizard_gaits"]) == {"lizard", "lizard_2"}
+    assert set(summary["lizard_gaits"].values()) <= {"forward", "backward", "lateral"}
     assert (tmp_path / "table_3_11.png").stat().st_size > 5000
     cache = tmp_path / "trials" / "sine_ybot_on_ybot.json"
     recs = json.loads(cache.read_text())["records"]
@@ -327,3 +329,14 @@ def test_python_m_entry_answers_help():
         timeout=60,
     )
     assert done.returncode == 0 and "--configs" in done.stdout and "--scheduler" in done.stdout
+
+
+def test_lizard_gait_classified_against_the_spine_axis():
+    assert thesis.lizard_gait(30.0, axis_deg=0.0) == "forward"
+    assert thesis.lizard_gait(-60.0, axis_deg=0.0) == "lateral"
+    assert thesis.lizard_gait(170.0, axis_deg=-170.0) == "forward"  # wraps around 180
+    assert thesis.lizard_gait(10.0, axis_deg=-170.0) == "backward"
+    assert thesis.lizard_gait(None) is None
+    # the built Lizard's spine runs from the rear hub to the front hub, in the ground plane
+    axis = thesis._lizard_axis_deg()
+    assert thesis.lizard_gait(axis + 90.0) == "lateral" and -180.0 <= axis <= 180.0
