@@ -60,6 +60,7 @@ __all__ = [
     "parameter_table",
     "phase_pairs",
     "phase_table",
+    "reference_trajectories",
     "run_study",
     "sine_phase_differences",
     "speed_summary",
@@ -963,9 +964,50 @@ def _sine(run: _Run) -> dict:
     return summary
 
 
+def reference_trajectories(
+    controller: str, morphology: str, params: Sequence[float], duration: float, dt: float = 0.01
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """Open-loop set-points of a periodic controller (thesis Figs. 3.11-3.14), rad.
+
+    Returns ``(t, u, modules)`` with ``u`` of shape ``(steps, modules)``; the compiled
+    controller's servo-safe step, no robot.
+    """
+    from oscillators.controllers import ServoLimits
+
+    task = _task(controller, morphology, duration)
+    ctrl = task.spec.make_controller(task.modules)
+    inst = ctrl.make_instance(np.asarray(params, dtype=float), ServoLimits())
+    n = int(round(duration / dt))
+    u = np.array([inst.step(dt, None).copy() for _ in range(n)])  # step returns a view
+    return dt * np.arange(n), u, task.modules  # the k-th step evaluates at t = k dt
+
+
+def _trajectory_figure(path: Path, run: _Run, entries: Sequence[Entry], duration: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(entries), 1, figsize=(7, 2.2 * len(entries)), squeeze=False)
+    for ax, e in zip(axes[:, 0], entries, strict=True):
+        t, u, modules = reference_trajectories(
+            e.controller, e.morphology, run.best[e.key]["params"], duration
+        )
+        for k, m in enumerate(modules):
+            ax.plot(t, np.degrees(u[:, k]), label=m)
+        ax.set(ylabel="set-point (deg)", title=f"{e.key} (thesis Table {e.table})")
+        ax.legend(fontsize=7, ncol=3, frameon=False, loc="upper right")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    loco_io.save_figure(fig, path, dpi=110, format="png")
+    plt.close(fig)
+
+
 def _fourier(run: _Run) -> dict:
     out, entries = run.out, run.entries()
     params = _write_parameter_tables(out, "fourier_parameters", run.best, entries)
+    _trajectory_figure(out / "fourier_trajectories.png", run, entries, 2.0)
     speeds, _ = run.speeds()
     _csv(
         out / "fourier_speeds.csv",

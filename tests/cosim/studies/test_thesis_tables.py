@@ -218,6 +218,7 @@ def test_fourier_short_mode(tmp_path, load_example):
     s = json.loads((tmp_path / "fourier_tables.json").read_text())
     assert list(s["speeds"]) == ["ffc_minibot", "tfc_minibot", "ffc_ybot", "tfc_ybot", "tfc_lizard"]
     sizes = {k: len(v["params"]) for k, v in s["best"].items()}
+    assert (tmp_path / "fourier_trajectories.png").stat().st_size > 20000  # Figs. 3.11-3.14
     assert sizes == {
         "ffc_minibot": 9,
         "tfc_minibot": 13,
@@ -340,3 +341,13 @@ def test_lizard_gait_classified_against_the_spine_axis():
     # the built Lizard's spine runs from the rear hub to the front hub, in the ground plane
     axis = thesis._lizard_axis_deg()
     assert thesis.lizard_gait(axis + 90.0) == "lateral" and -180.0 <= axis <= 180.0
+
+
+def test_reference_trajectories_of_the_sine_controller_are_eq_3_1():
+    # f, then A, O, phi per module (Minibot: head, tail); theta = A sin(2 pi f t + phi) + O
+    p = [0.8, 0.5, 0.1, 0.3, 0.4, -0.2, 1.0]
+    t, u, modules = thesis.reference_trajectories("sinusoidal", "minibot", p, 2.0)
+    assert modules == ("head", "tail") and u.shape == (200, 2) and t[1] == pytest.approx(0.01)
+    w = 2 * np.pi * 0.8
+    ref = np.column_stack([0.5 * np.sin(w * t + 0.3) + 0.1, 0.4 * np.sin(w * t + 1.0) - 0.2])
+    np.testing.assert_allclose(u, ref, atol=1e-12)
