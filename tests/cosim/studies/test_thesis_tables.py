@@ -227,6 +227,11 @@ def test_fourier_short_mode(tmp_path, load_example):
         "tfc_lizard": 37,
     }  # SPEC 2.3: ffc Y-bot 17, tfc Y-bot 25, tfc Lizard 37
     assert s["speeds"]["tfc_ybot"]["seeded"] and not s["speeds"]["ffc_ybot"]["seeded"]
+    # the seeded first generation holds only candidates above the threshold (0.01 cm/s here)
+    seeded = json.loads((tmp_path / "best" / "fourier_tfc_ybot.json").read_text())
+    assert seeded["seed_threshold_m"] == pytest.approx(1e-4)
+    ckpt = json.loads((tmp_path / "checkpoints" / "fourier_tfc_ybot.json").read_text())
+    assert ckpt["generation"] == 1 and min(ckpt["fitness"]) > 1e-4  # generation 0's, kept
     for f in ("fourier_parameters.csv", "fourier_speeds.csv", "fourier_speeds.png"):
         assert (tmp_path / f).stat().st_size > 100
 
