@@ -344,7 +344,7 @@ def test_lizard_gait_classified_against_the_spine_axis():
     assert thesis.lizard_gait(10.0, axis_deg=-170.0) == "backward"
     assert thesis.lizard_gait(None) is None
     # the built Lizard's spine runs from the rear hub to the front hub, in the ground plane
-    axis = thesis._lizard_axis_deg()
+    axis = thesis.lizard_axis_deg()
     assert thesis.lizard_gait(axis + 90.0) == "lateral" and -180.0 <= axis <= 180.0
 
 
@@ -356,3 +356,12 @@ def test_reference_trajectories_of_the_sine_controller_are_eq_3_1():
     w = 2 * np.pi * 0.8
     ref = np.column_stack([0.5 * np.sin(w * t + 0.3) + 0.1, 0.4 * np.sin(w * t + 1.0) - 0.2])
     np.testing.assert_allclose(u, ref, atol=1e-12)
+
+
+def test_ordering_compares_fastest_first():
+    o = thesis.ordering({"a": 3.0, "b": 5.0, "c": 1.0}, {"a": 3.41, "b": 3.10, "c": None})
+    assert o == {
+        "ours_fastest_first": ["b", "a"],
+        "thesis_fastest_first": ["a", "b"],
+        "same": False,
+    }
