@@ -48,6 +48,12 @@ class ContactSettings:
         Coefficient of restitution used by impact models 1 and 2.
     minimum_impact_velocity : float
         Lower bound of the impact velocity in the damping of impact models 1 and 2, m/s.
+    activation_margin : float or None
+        Height above the ground, m, below which a corner sphere's contact is active (10 mm);
+        higher spheres are switched off between set-point intervals (``ContactGate``). Exact:
+        a sphere off the ground exerts no force, and the runs are bit-identical to runs with
+        every sphere always active (measured, ``docs/notes/multibody-yamor-speed.md``);
+        ``None`` keeps every sphere active.
     corners : str
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
         angles (on the 12 validation gaits the same crawls as every corner);
@@ -66,6 +72,7 @@ class ContactSettings:
     restitution: float = 0.3
     minimum_impact_velocity: float = 0.01
     corners: str = "bottom"
+    activation_margin: float | None = 0.01
 
     def check(self) -> None:
         """Raise :class:`SettingsError` for an unknown corner choice or impact velocity."""
@@ -79,6 +86,12 @@ class ContactSettings:
             raise SettingsError(
                 f"ContactSettings.minimum_impact_velocity must be a finite number >= 0 m/s, "
                 f"got {v0}"
+            )
+        m = self.activation_margin
+        if m is not None and not (isinstance(m, int | float) and math.isfinite(m) and m > 0.0):
+            raise SettingsError(
+                f"ContactSettings.activation_margin must be None or a finite number > 0 m, "
+                f"got {m!r}"
             )
 
 
@@ -222,3 +235,110 @@ def max_penetration(mbs, contacts: list[int]) -> float:
     """Largest corner penetration into the ground, m (0 if none touches)."""
     gaps = [float(np.ravel(mbs.GetObjectOutput(c, _OV.DisplacementLocal))[0]) for c in contacts]
     return float(max(0.0, -min(gaps))) if gaps else 0.0
+
+
+# ---------------------------------------------------------------------- switching spheres off
+class ContactGate:
+    """Switches off the contact spheres far above the ground, between set-point intervals.
+
+    Every contact is evaluated in each Newton residual and Jacobian whether it touches or not;
+    with ``corners="all"`` half of them (the top corners) never touch, and a lifted leg's
+    bottom corners do not either. Before each interval (:meth:`update`) the gate computes the
+    height of every sphere above the ground from the body coordinates (one vectorised pass)
+    and activates exactly those below ``margin`` now or at the end of the interval,
+    extrapolated from the last interval's motion with a safety factor of 2; the others are
+    switched off (``activeConnector``). A sphere above the ground exerts no force, so the run
+    is the same; a sphere switched on again still holds its lift-off state.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The assembled system.
+    contacts : sequence of int
+        Contact object indices (``ObjectContactSphereSphere``, marker 1 on the body).
+    node_index : sequence of int
+        First ODE2 coordinate of the body node carrying each contact.
+    reference : ndarray
+        Reference ODE2 coordinates of the system (position, Euler parameters per node).
+    radius : float
+        Sphere radius, m.
+    margin : float
+        Activation height of a sphere's lowest point above the ground, m.
+    gravity : float
+        Gravitational acceleration, m/s^2 (a sphere at rest may start to fall).
+    """
+
+    #: Factor on the last interval's approach when predicting the next interval's heights.
+    SAFETY = 2.0
+    #: Longest interval, s, with spheres switched off (longer ones: all active, and the first
+    #: interval after a reset too, when there is no last motion to extrapolate).
+    MAX_INTERVAL = 0.02
+
+    def __init__(
+        self,
+        mbs,
+        contacts,
+        node_index,
+        reference,
+        radius: float,
+        margin: float,
+        gravity: float = 9.81,
+    ) -> None:
+        self.mbs = mbs
+        self.gravity = abs(float(gravity))
+        self.contacts = [int(c) for c in contacts]
+        self.margin = float(margin)
+        self.radius = float(radius)
+        self._idx = np.asarray(node_index, dtype=int)
+        self._ref = np.asarray(reference, dtype=float)
+        self._local = np.array(
+            [
+                mbs.GetMarker(mbs.GetObject(c)["markerNumbers"][1])["localPosition"]
+                for c in self.contacts
+            ],
+            dtype=float,
+        ).reshape(-1, 3)
+        self.active = np.ones(len(self.contacts), dtype=bool)
+        self.switches = 0
+        self._z_prev: np.ndarray | None = None
+        self._dt_prev = 0.0
+
+    def heights(self) -> np.ndarray:
+        """Height of each sphere's lowest point above the plane z = 0, m."""
+        q = np.asarray(self.mbs.systemData.GetODE2Coordinates())[self._idx[:, None] + _SEVEN]
+        q += self._ref[self._idx[:, None] + _SEVEN]
+        e0, e1, e2, e3 = q[:, 3], q[:, 4], q[:, 5], q[:, 6]
+        # third row of the rotation matrix of Euler parameters (e0, e1, e2, e3)
+        r20 = 2.0 * (e1 * e3 - e0 * e2)
+        r21 = 2.0 * (e2 * e3 + e0 * e1)
+        r22 = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+        loc = self._local
+        return q[:, 2] + r20 * loc[:, 0] + r21 * loc[:, 1] + r22 * loc[:, 2] - self.radius
+
+    def reset(self) -> None:
+        """Every sphere active again (a run starts with the assembled contact state)."""
+        self._set(np.ones(len(self.contacts), dtype=bool))
+        self._z_prev = None
+        self._dt_prev = 0.0
+        self.switches = 0
+
+    def update(self, dt: float) -> None:
+        """Choose the active spheres for the next ``dt`` s from the present state."""
+        z = self.heights()
+        if self._z_prev is None or dt > self.MAX_INTERVAL or not self.contacts:
+            self._z_prev, self._dt_prev = z, dt
+            self._set(np.ones(len(self.contacts), dtype=bool))
+            return
+        rate = np.minimum((z - self._z_prev) / self._dt_prev, 0.0)
+        low = z + self.SAFETY * (rate * dt - 0.5 * self.gravity * dt * dt)
+        self._z_prev, self._dt_prev = z, dt
+        self._set(np.minimum(z, low) < self.margin)
+
+    def _set(self, want: np.ndarray) -> None:
+        for k in np.flatnonzero(want != self.active):
+            self.mbs.SetObjectParameter(self.contacts[k], "activeConnector", bool(want[k]))
+            self.switches += 1
+        self.active = want
+
+
+_SEVEN = np.arange(7)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from multibody._build import BuiltSystem, build_system
-from multibody._contact import ground_clearance, max_penetration
+from multibody._contact import ContactGate, ground_clearance, max_penetration
 from multibody._divergence import DivergenceCheck
 from multibody._exudyn import RotationMatrix2EulerParameters, exu
 from multibody._morphology import Morphology
@@ -67,6 +67,18 @@ class RobotSim:
             self.settings,
         )
         self._integ = Integrator(mbs, self.settings.solver)
+        cs = self.settings.contact_settings
+        self._gate: ContactGate | None = None
+        if cs.activation_margin is not None and self._sys.contacts:
+            self._gate = ContactGate(
+                mbs,
+                self._sys.contacts,
+                [self._node_slices[b] for b in self._sys.contact_body],
+                self._ref_coords,
+                cs.sphere_radius,
+                cs.activation_margin,
+                self.settings.gravity,
+            )
         self._read = Readout(self._sys, self.settings.gravity)
         self._ticks = 0
         self.reset()
@@ -112,9 +124,15 @@ class RobotSim:
             ``jacobians_reused`` (kept across :meth:`advance` calls),
             ``discontinuous_iterations`` (contact/friction state iterations) and
             ``recoveries`` (re-solves of intervals in which Exudyn failed, one or two per
-            failed interval, see :meth:`advance`).
+            failed interval, see :meth:`advance`), ``contact_switches`` (contact spheres
+            switched on or off by :attr:`ContactSettings.activation_margin`) and
+            ``active_contacts`` (those active now).
         """
-        return self._integ.statistics()
+        st = self._integ.statistics()
+        gate = self._gate
+        st["contact_switches"] = gate.switches if gate is not None else 0
+        st["active_contacts"] = int(gate.active.sum()) if gate is not None else self.n_contacts
+        return st
 
     # ------------------------------------------------------------------ stepping API
     def reset(self, q0: np.ndarray | None = None, height: float = 0.0) -> None:
@@ -144,6 +162,8 @@ class RobotSim:
             coords[self._z_idx] += float(height)
         self._targets = q
         self._sys.feed.reset(q)
+        if self._gate is not None:
+            self._gate.reset()
         # the assembled contact and constraint state, not what a recovery last left in the
         # Initial configuration (that made a reset after a recovery differ from a fresh run)
         self._integ.start((coords, np.zeros_like(coords), self._data_initial, self._ae_initial))
@@ -212,6 +232,8 @@ class RobotSim:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
         ticks = int(round(dt * _TICKS_PER_S))
         t_end = (self._ticks + ticks) / _TICKS_PER_S
+        if self._gate is not None:
+            self._gate.update(dt)
         solve_interval(
             self._integ,
             self.time,
