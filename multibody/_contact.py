@@ -289,15 +289,17 @@ class ContactGate:
         self.contacts = [int(c) for c in contacts]
         self.margin = float(margin)
         self.radius = float(radius)
-        self._idx = np.asarray(node_index, dtype=int)
-        self._ref = np.asarray(reference, dtype=float)
-        self._local = np.array(
+        nodes, body = np.unique(np.asarray(node_index, dtype=int), return_inverse=True)
+        self._rows = nodes[:, None] + np.arange(7)  # (x, y, z, e0..e3) of each body node
+        self._ref = np.asarray(reference, dtype=float)[self._rows]
+        local = np.array(
             [
                 mbs.GetMarker(mbs.GetObject(c)["markerNumbers"][1])["localPosition"]
                 for c in self.contacts
             ],
             dtype=float,
         ).reshape(-1, 3)
+        self._map = _height_map(body, local, len(nodes))
         self.active = np.ones(len(self.contacts), dtype=bool)
         self.switches = 0
         self._z_prev: np.ndarray | None = None
@@ -305,15 +307,10 @@ class ContactGate:
 
     def heights(self) -> np.ndarray:
         """Height of each sphere's lowest point above the plane z = 0, m."""
-        q = np.asarray(self.mbs.systemData.GetODE2Coordinates())[self._idx[:, None] + _SEVEN]
-        q += self._ref[self._idx[:, None] + _SEVEN]
-        e0, e1, e2, e3 = q[:, 3], q[:, 4], q[:, 5], q[:, 6]
-        # third row of the rotation matrix of Euler parameters (e0, e1, e2, e3)
-        r20 = 2.0 * (e1 * e3 - e0 * e2)
-        r21 = 2.0 * (e2 * e3 + e0 * e1)
-        r22 = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
-        loc = self._local
-        return q[:, 2] + r20 * loc[:, 0] + r21 * loc[:, 1] + r22 * loc[:, 2] - self.radius
+        q = self.mbs.systemData.GetODE2Coordinates()[self._rows] + self._ref
+        e = q[:, 3:7]
+        features = np.concatenate((q[:, 2:3], (e[:, :, None] * e[:, None, :]).reshape(-1, 16)), 1)
+        return self._map @ features.ravel() - self.radius
 
     def reset(self) -> None:
         """Every sphere active again (a run starts with the assembled contact state)."""
@@ -341,4 +338,28 @@ class ContactGate:
         self.active = want
 
 
-_SEVEN = np.arange(7)
+
+def _height_map(body: np.ndarray, local: np.ndarray, n_bodies: int) -> np.ndarray:
+    """Matrix from per-body (z, e_j e_k) features to the height of each sphere's centre.
+
+    The height of a point at ``local`` (body frame) of a body at height ``z`` with Euler
+    parameters ``e`` is ``z + R[2] @ local``, and the third row of the rotation matrix is
+    ``(2 (e1 e3 - e0 e2), 2 (e2 e3 + e0 e1), e0^2 - e1^2 - e2^2 + e3^2)``: linear in the
+    products ``e_j e_k`` (column ``1 + 4 j + k`` of a body's 17 features).
+    """
+    m = np.zeros((len(body), n_bodies, 17))
+    lx, ly, lz = local[:, 0], local[:, 1], local[:, 2]
+    rows = np.arange(len(body))
+    for (j, k), coef in (
+        ((1, 3), 2 * lx),
+        ((0, 2), -2 * lx),
+        ((2, 3), 2 * ly),
+        ((0, 1), 2 * ly),
+        ((0, 0), lz),
+        ((1, 1), -lz),
+        ((2, 2), -lz),
+        ((3, 3), lz),
+    ):
+        m[rows, body, 1 + 4 * j + k] = coef
+    m[rows, body, 0] = 1.0
+    return m.reshape(len(body), -1)

@@ -103,8 +103,8 @@ def test_every_registered_contact_model_builds_and_steps(name):
 def test_unknown_names_list_the_valid_ones():
     with pytest.raises(MorphologyError, match=r"unknown morphology 'nobot'.*lizard, minibot"):
         load_morphology("nobot")
-    with pytest.raises(SettingsError, match=r"unknown gait set 'yamor_snake'; registered: liz"):
-        validation_gaits("yamor_snake")
+    with pytest.raises(SettingsError, match=r"unknown gait set 'nobot'; registered: liz"):
+        validation_gaits("nobot")
     with pytest.raises(SettingsError, match=r"unknown preset 'soft'.*'default', 'sweep'"):
         SimSettings(contact="soft")
     with pytest.raises(SettingsError, match=r"registered: default, sweep"):
