@@ -1,0 +1,96 @@
+"""The YaMoR robots: contact gating (exact) and their settings against the stiff reference."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from multibody import (
+    ContactSettings,
+    SettingsError,
+    SimSettings,
+    build_robot,
+    load_morphology,
+    run_gait,
+    validation_gaits,
+)
+from multibody._exudyn import exu
+
+ALL = ContactSettings(corners="all")
+ALL_UNGATED = ContactSettings(corners="all", activation_margin=None)
+
+
+def _coords(sim) -> np.ndarray:
+    sd = sim._sys.mbs.systemData
+    return np.concatenate([sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()])
+
+
+def test_gate_heights_are_the_contact_spheres_heights():
+    """The gate's vectorised heights equal Exudyn's marker positions minus the radius."""
+    sim = build_robot(load_morphology("yamor_tripod"), SimSettings(contact=ALL))
+    run_gait(sim, validation_gaits("yamor_tripod")[0], 1.5)
+    mbs = sim._sys.mbs
+    z = [
+        mbs.GetMarkerOutput(mbs.GetObject(c)["markerNumbers"][1], exu.OutputVariableType.Position)[
+            2
+        ]
+        for c in sim._sys.contacts
+    ]
+    r = ALL.sphere_radius
+    # 5e-9 m apart: the Euler parameters' unit length holds to the solver's tolerance only
+    np.testing.assert_allclose(sim._gate.heights(), np.array(z) - r, rtol=0, atol=1e-7)
+    # the robot moved: some spheres are well above the ground, some on it
+    assert sim._gate.heights().max() > 0.04 and sim._gate.heights().min() < 1e-3
+
+
+@pytest.mark.parametrize("name", ["yamor_tripod", "yamor_snake"])
+def test_gating_changes_nothing_but_the_cost(name):
+    """Spheres above the margin switched off: the same run to the last bit, fewer contacts."""
+    morph = load_morphology(name)
+    gait = validation_gaits(name)[0]
+    gated = build_robot(morph, SimSettings(contact=ALL))
+    plain = build_robot(morph, SimSettings(contact=ALL_UNGATED))
+    a = run_gait(gated, gait, 1.5)
+    b = run_gait(plain, gait, 1.5)
+    np.testing.assert_array_equal(_coords(gated), _coords(plain))
+    np.testing.assert_array_equal(a.displacement, b.displacement)
+    sa, sb = gated.solver_statistics(), plain.solver_statistics()
+    for k in ("steps", "newton_iterations", "jacobians", "discontinuous_iterations"):
+        assert sa[k] == sb[k], k
+    assert sb["contact_switches"] == 0 and sb["active_contacts"] == plain.n_contacts
+    assert sa["contact_switches"] > 0
+    assert sa["active_contacts"] < 0.4 * gated.n_contacts
+
+
+def test_a_dropped_robot_lands_on_gated_spheres():
+    """Dropped from 3 cm: the falling spheres are switched on in time (same run as ungated)."""
+    morph = load_morphology("yamor_quadruped")
+    runs = []
+    for cs in (ALL, ALL_UNGATED):
+        sim = build_robot(morph, SimSettings(contact=cs))
+        sim.reset(height=0.03)
+        for _ in range(60):
+            sim.advance(0.01)
+        runs.append(sim)
+    gated, plain = runs
+    np.testing.assert_array_equal(_coords(gated), _coords(plain))
+    assert gated.max_penetration() < 1e-3 and gated.upright()
+    assert gated.solver_statistics()["contact_switches"] > 0
+
+
+def test_long_intervals_keep_every_sphere_active():
+    """An advance longer than ContactGate.MAX_INTERVAL has no motion to extrapolate from."""
+    sim = build_robot(load_morphology("yamor_snake"), SimSettings(contact=ALL))
+    sim.reset(height=0.02)
+    sim.advance(0.5)
+    st = sim.solver_statistics()
+    assert st["active_contacts"] == sim.n_contacts and st["contact_switches"] == 0
+    assert sim.max_penetration() < 1e-3
+
+
+@pytest.mark.parametrize("margin", [0.0, -0.01, math.nan, math.inf, "1cm"])
+def test_bad_activation_margin_is_refused(margin):
+    with pytest.raises(SettingsError, match="activation_margin must be None or a finite"):
+        SimSettings(contact=ContactSettings(activation_margin=margin))
