@@ -21,11 +21,19 @@ and the 0.2.0 preset interleaved, best of each. Prints ``BENCH <name> <value>`` 
   (first gait), its error against the validated-contact reference
 * ``<robot>_rtf_ceiling_no_contact``  the same body without contact, gravity or set-point
   changes: the engine's floor for this body
+* ``yamor_snake_rtf``, ``yamor_tripod_rtf``, ``yamor_quadruped_rtf``  the YaMoR robots at the
+  online searches' settings (:meth:`SimSettings.online`: every corner, gated, 5 ms), mean over
+  their four validation gaits
+* ``yamor_speedup_vs_before``  mean over the twelve YaMoR gaits of rtf(online) / rtf(before:
+  every corner always active, 2 ms, as ``cosim.learning.OnlineRobot`` built it), interleaved
+* ``yamor_<robot>_distance_error_vs_reference_pct``  max over the gaits against the stiff
+  reference with every corner
 
 Each robot's per-gait work (steps, Newton iterations, Jacobians per simulated second) is printed
 as ``#`` lines, and where a target is missed, by how much.
 
-Usage: ``python benchmarks/bench_multibody.py [--quick]`` (quick: 3 s gaits, one repeat).
+Usage: ``python benchmarks/bench_multibody.py [--quick] [--yamor]`` (quick: 3 s gaits, one
+repeat; ``--yamor``: only the YaMoR figures).
 """
 
 from __future__ import annotations
@@ -55,6 +63,7 @@ from multibody import (  # noqa: E402
 )
 
 ROBOTS = ("minibot", "ybot", "lizard")
+YAMOR = ("yamor_snake", "yamor_tripod", "yamor_quadruped")
 #: real-time factor on one quiet core, and speed-up over the 0.2.0 defaults (issue 13)
 TARGET_RTF = {"minibot": 15.0, "ybot": 8.0, "lizard": 10.0}
 TARGET_SPEEDUP = {"minibot": 2.0, "ybot": 2.0, "lizard": 1.5}
@@ -77,7 +86,9 @@ def _run(sim, gait, duration: float) -> Run:
     r = run_gait(sim, gait, duration)
     cpu = time.process_time() - c0
     st = sim.solver_statistics()
-    return Run(duration / cpu, r.displacement[:2], {k: v / duration for k, v in st.items()})
+    per_s = {k: v / duration for k, v in st.items() if k != "active_contacts"}
+    per_s["active_contacts"] = st["active_contacts"]  # a mean count, not a rate
+    return Run(duration / cpu, r.displacement[:2], per_s)
 
 
 def interleaved(name: str, presets: dict, duration: float, repeats: int) -> dict[str, list[Run]]:
@@ -109,6 +120,55 @@ def _work(r: Run) -> str:
         f"{r.rtf:5.2f}x ({p['steps']:.0f} steps, {p['newton_iterations']:.0f} Newton it., "
         f"{p['jacobians']:.0f} Jacobians, {p['recoveries']:.1f} recoveries /s)"
     )
+
+
+def yamor_before() -> SimSettings:
+    """The YaMoR online settings before the gate and the 5 ms step: every corner always active."""
+    return SimSettings(
+        contact=ContactSettings(corners="all", activation_margin=None),
+        max_speed=2.0,
+        max_angular_speed=60.0,
+    )
+
+
+def _counts(r: Run) -> str:
+    p = r.per_s
+    return (
+        f"{r.rtf:5.2f}x: {p['steps']:.0f} steps, {p['newton_iterations']:.0f} Newton it., "
+        f"{p['jacobians']:.0f} Jacobians, {p['discontinuous_iterations']:.0f} contact "
+        f"iterations, {p['recoveries']:.2f} recoveries, {p['contact_switches']:.0f} sphere "
+        f"switches per s; {p['active_contacts']:.1f} spheres active"
+    )
+
+
+def bench_yamor(duration: float, repeats: int) -> None:
+    """The YaMoR robots at :meth:`SimSettings.online` against the settings before (same run)."""
+    presets = {"online": SimSettings.online(), "before": yamor_before()}
+    ref_settings = SimSettings.reference(contact=ContactSettings(corners="all")).with_(
+        max_speed=2.0, max_angular_speed=60.0
+    )
+    ratios = []
+    for name in YAMOR:
+        runs = interleaved(name, presets, duration, repeats)
+        ref = displacements(name, ref_settings, duration)
+        errs = []
+        for g, new, old, b in zip(
+            validation_gaits(name), runs["online"], runs["before"], ref, strict=True
+        ):
+            e = 100 * np.linalg.norm(new.displacement - b) / np.linalg.norm(b)
+            e_old = 100 * np.linalg.norm(old.displacement - b) / np.linalg.norm(b)
+            errs.append(e)
+            ratios.append(new.rtf / old.rtf)
+            print(
+                f"# {name} {g.name}: online {_counts(new)} | before {_counts(old)} | "
+                f"{1e3 * np.linalg.norm(new.displacement):.1f} mm (before "
+                f"{1e3 * np.linalg.norm(old.displacement):.1f}) vs reference "
+                f"{1e3 * np.linalg.norm(b):.1f} mm, error {e:.1f} % (before {e_old:.1f} %)",
+                flush=True,
+            )
+        print(f"BENCH {name}_rtf {np.mean([r.rtf for r in runs['online']]):.2f}")
+        print(f"BENCH {name}_distance_error_vs_reference_pct {max(errs):.2f}", flush=True)
+    print(f"BENCH yamor_speedup_vs_before {np.mean(ratios):.2f}", flush=True)
 
 
 def report_robot(name: str, runs: dict[str, list[Run]], ref: list[np.ndarray]) -> float:
@@ -203,6 +263,7 @@ def mujoco_equal_accuracy(duration: float, steps: tuple[float, ...], reference: 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--yamor", action="store_true", help="only the YaMoR figures")
     args = ap.parse_args()
     dur = 3.0 if args.quick else 10.0
     rep = 1 if args.quick else 2
@@ -212,6 +273,9 @@ def main() -> None:
         + " ".join(f"{x:.2f}" for x in os.getloadavg()),
         flush=True,
     )
+    bench_yamor(dur, rep)
+    if args.yamor:
+        return
     presets = {"default": SimSettings(), "v0_2": SimSettings.v0_2()}
     runs, refs, means = {}, {}, {}
     for name in ROBOTS:

@@ -302,6 +302,8 @@ class ContactGate:
         self._map = _height_map(body, local, len(nodes))
         self.active = np.ones(len(self.contacts), dtype=bool)
         self.switches = 0
+        self.active_sum = 0  # active spheres summed over the intervals since the reset
+        self.intervals = 0
         self._z_prev: np.ndarray | None = None
         self._dt_prev = 0.0
 
@@ -318,6 +320,13 @@ class ContactGate:
         self._z_prev = None
         self._dt_prev = 0.0
         self.switches = 0
+        self.active_sum = 0
+        self.intervals = 0
+
+    @property
+    def mean_active(self) -> float:
+        """Mean number of active spheres per interval since the reset (all if none yet)."""
+        return self.active_sum / self.intervals if self.intervals else float(len(self.active))
 
     def update(self, dt: float) -> None:
         """Choose the active spheres for the next ``dt`` s from the present state."""
@@ -325,11 +334,17 @@ class ContactGate:
         if self._z_prev is None or dt > self.MAX_INTERVAL or not self.contacts:
             self._z_prev, self._dt_prev = z, dt
             self._set(np.ones(len(self.contacts), dtype=bool))
+            self._count()
             return
         rate = np.minimum((z - self._z_prev) / self._dt_prev, 0.0)
         low = z + self.SAFETY * (rate * dt - 0.5 * self.gravity * dt * dt)
         self._z_prev, self._dt_prev = z, dt
         self._set(np.minimum(z, low) < self.margin)
+        self._count()
+
+    def _count(self) -> None:
+        self.active_sum += int(self.active.sum())
+        self.intervals += 1
 
     def _set(self, want: np.ndarray) -> None:
         for k in np.flatnonzero(want != self.active):

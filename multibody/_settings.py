@@ -172,6 +172,33 @@ class SimSettings:
             cof=cof, contact=contact, solver=SolverSettings(max_iterations=25), feed="zero_hold"
         )
 
+    @classmethod
+    def online(cls, cof: float = 0.8, step_size: float = 5.0e-3) -> SimSettings:
+        """Settings for the online searches on the YaMoR robots (issue 14).
+
+        ``cosim.learning.OnlineRobot``'s body settings (contact spheres on every block corner,
+        because the snake's modules tip onto their sides; divergence limits 2 m/s and
+        60 rad/s) with a 5 ms maximum step instead of 2 ms: the 0.25 kg YaMoR modules need
+        no shorter step (contact events still cut it), and the four validation gaits of each
+        YaMoR robot stay within 5 % of the stiff reference over 10 s
+        (``tests/multibody/test_yamor.py``, ``docs/notes/multibody-yamor-speed.md``). Not
+        validated for the Y1 robots, whose 11 g module halves made 3-5 ms steps slower.
+
+        Parameters
+        ----------
+        cof : float
+            Coulomb coefficient of friction.
+        step_size : float
+            Maximum solver step, s.
+        """
+        return cls(
+            cof=cof,
+            contact=ContactSettings(corners="all"),
+            solver=SolverSettings(step_size=step_size),
+            max_speed=2.0,
+            max_angular_speed=60.0,
+        )
+
     def with_(self, **changes: object) -> SimSettings:
         """Copy with some fields changed."""
         return replace(self, **changes)

@@ -126,12 +126,13 @@ class RobotSim:
             ``recoveries`` (re-solves of intervals in which Exudyn failed, one or two per
             failed interval, see :meth:`advance`), ``contact_switches`` (contact spheres
             switched on or off by :attr:`ContactSettings.activation_margin`) and
-            ``active_contacts`` (those active now).
+            ``active_contacts`` (the mean number of active spheres per :meth:`advance` call, a
+            float).
         """
         st = self._integ.statistics()
         gate = self._gate
         st["contact_switches"] = gate.switches if gate is not None else 0
-        st["active_contacts"] = int(gate.active.sum()) if gate is not None else self.n_contacts
+        st["active_contacts"] = gate.mean_active if gate is not None else float(self.n_contacts)
         return st
 
     # ------------------------------------------------------------------ stepping API

@@ -94,3 +94,28 @@ def test_long_intervals_keep_every_sphere_active():
 def test_bad_activation_margin_is_refused(margin):
     with pytest.raises(SettingsError, match="activation_margin must be None or a finite"):
         SimSettings(contact=ContactSettings(activation_margin=margin))
+
+
+def _reference() -> SimSettings:
+    return SimSettings.reference(contact=ALL).with_(max_speed=2.0, max_angular_speed=60.0)
+
+
+@pytest.mark.parametrize("name", ["yamor_snake", "yamor_tripod", "yamor_quadruped"])
+def test_online_settings_match_the_stiff_reference(name):
+    """SimSettings.online() (every corner, gated, 5 ms) within 5 % on the four gaits, 5 s.
+
+    5 s: the 1 s amplitude ramp and at least one period of the 0.3 Hz gaits; at 10 s the
+    worst gaits were within the figures of ``docs/notes/multibody-yamor-speed.md``.
+    """
+    morph = load_morphology(name)
+    fast = build_robot(morph, SimSettings.online())
+    ref = build_robot(morph, _reference())
+    gaits = validation_gaits(name)
+    assert len(gaits) >= 4
+    for g in gaits:
+        a = run_gait(fast, g, 5.0)
+        b = run_gait(ref, g, 5.0)
+        assert b.distance > 0.02, f"{name} {g.name}: reference barely moves"
+        err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
+        assert err < 0.05, f"{name} {g.name}: {100 * err:.1f} % off the stiff reference"
+        assert a.upright and b.upright
