@@ -15,7 +15,13 @@ from multibody._gaits import (
     run_gait,
     validation_gaits,
 )
-from multibody._humanoid_build import FallLimits, HumanoidSim, build_humanoid, humanoid_settings
+from multibody._humanoid_build import (
+    HUMANOID_FEED,
+    FallLimits,
+    HumanoidSim,
+    build_humanoid,
+    humanoid_settings,
+)
 from multibody._humanoid_gait import (
     LEG_ORDER,
     ReferenceGait,
@@ -99,6 +105,7 @@ __all__ = [
     "ContactSettings",
     "CrawlTrace",
     "FEED_KINDS",
+    "HUMANOID_FEED",
     "FeedSettings",
     "FUTABA_S3003",
     "GaitResult",

@@ -27,11 +27,16 @@ from multibody._exudyn import (
     eii,
     exu,
 )
+from multibody._feed import SetpointFeed
 from multibody._humanoid_model import HumanoidModel
 from multibody._recovery import solve_interval
 from multibody._settings import SimSettings
 from multibody._solver import Integrator
 from multibody.errors import SettingsError
+
+#: The humanoid's default set-point feed (``docs/notes/hoap3-feed.md``: speed and fidelity of
+#: the four feeds on the HOAP-3 walks).
+HUMANOID_FEED = "interpolate"
 
 _OV = exu.OutputVariableType
 _CFG = exu.ConfigurationType
@@ -64,9 +69,9 @@ def humanoid_settings(model: HumanoidModel, base: SimSettings | None = None) -> 
     """``base`` (default settings) with the model's sole contact applied.
 
     The model's ``[contact]`` table and sole sphere radius replace those fields of the
-    contact model.
+    contact model. Without ``base``: the default settings with the feed :data:`HUMANOID_FEED`.
     """
-    base = base or SimSettings()
+    base = base or SimSettings(feed=HUMANOID_FEED)
     cs = replace(base.contact_settings, sphere_radius=model.foot.sphere_radius, **model.contact)
     return base.with_(contact=cs)
 
@@ -94,7 +99,7 @@ class HumanoidSim:
     ) -> None:
         self.model = model
         self.settings = humanoid_settings(model, settings) if apply_model_contact else (
-            settings or SimSettings())  # fmt: skip
+            settings or SimSettings(feed=HUMANOID_FEED))  # fmt: skip
         self.falls = falls or FallLimits()
         self._build()
         self._integ = Integrator(self.mbs, self.settings.solver)
@@ -139,7 +144,10 @@ class HumanoidSim:
                                                             cs, settings.cof))  # fmt: skip
                     self.contact_body.append(f"{side}_foot")
         self.springs, self._symbolic = [], []
-        for j in model.joints:
+        self._q_lo = np.array([j.q_min for j in model.joints])
+        self._q_hi = np.array([j.q_max for j in model.joints])
+        self.feed = SetpointFeed(settings.feed_settings, self._q_lo, self._q_hi)
+        for i, j in enumerate(model.joints):
             frame = _AXIS_FRAMES[j.axis]
             # child frame = parent frame translated to the joint at zero angle
             mk = [
@@ -152,7 +160,8 @@ class HumanoidSim:
             ]  # fmt: skip
             mbs.AddObject(eii.ObjectJointRevoluteZ(markerNumbers=mk))
             servo = model.servo_for(j)
-            uf = CreateSymbolicUserFunction(mbs, _servo_function(servo), "springTorqueUserFunction",
+            uf = CreateSymbolicUserFunction(mbs, _servo_function(servo, self.feed, i),
+                                            "springTorqueUserFunction",
                                             itemTypeName="ObjectConnectorTorsionalSpringDamper")
             self._symbolic.append(uf)
             self.springs.append(mbs.AddObject(eii.ObjectConnectorTorsionalSpringDamper(
@@ -166,8 +175,6 @@ class HumanoidSim:
         self.sc, self.mbs = sc, mbs
         self._objs, self._nodes = objs, nodes
         self._ref_poses = poses
-        self._q_lo = np.array([j.q_min for j in model.joints])
-        self._q_hi = np.array([j.q_max for j in model.joints])
         self._targets = np.zeros(len(model.joints))
         sd = mbs.systemData
         self._ref = np.asarray(sd.GetODE2Coordinates(configuration=_CFG.Reference)).copy()
@@ -222,7 +229,8 @@ class HumanoidSim:
             coords[i + 3 : i + 7] = np.asarray(RotationMatrix2EulerParameters(t[:3, :3])) - ref[3:]
             if base_velocity is not None:
                 vel[i : i + 3] = base_velocity
-        self.set_targets(q)
+        self.feed.reset(q)
+        self._targets = q
         self.push([0.0, 0.0, 0.0])
         self._integ.start((coords, vel, self._data0, self._ae0))
         self._ticks = 0
@@ -239,12 +247,18 @@ class HumanoidSim:
         return arr
 
     def set_targets(self, q_ref: np.ndarray) -> None:
-        """Servo set-points, rad, in :attr:`joint_names` order, clipped to each range."""
+        """Servo set-points, rad, in :attr:`joint_names` order, clipped to each range.
+
+        The servos see them through the feed of :attr:`SimSettings.feed` (``multibody._feed``,
+        as the modular robots; always clipped to the servo range).
+        """
         q = np.clip(self._check(q_ref, "q_ref"), self._q_lo, self._q_hi)
-        mbs = self.mbs
-        for sp, v in zip(self.springs, q, strict=True):
-            mbs.SetObjectParameter(sp, "offset", float(v))
+        self.feed.set(q, self.time)
         self._targets = q
+
+    def commanded_angles(self) -> np.ndarray:
+        """Set-points as the servo law sees them now (after the feed, clipped), rad."""
+        return self.feed.commanded(self.time)
 
     def push(self, force: np.ndarray) -> None:
         """A constant force (N, world frame) on the trunk's centre of mass until changed."""

@@ -315,9 +315,13 @@ class WalkResult:
     fell : bool
         A fall was detected (:class:`FallLimits`); ``fall_time`` s.
     distance : float
-        Forward (x) displacement of the pelvis over the evaluation window, m.
+        Forward (x) displacement of the pelvis over the evaluation window, m (0 after a fall).
     speed : float
         ``distance`` / window length, m/s.
+    displacement : ndarray
+        Pelvis displacement (m, world x, y, z) over the window, or up to the fall.
+    steps : int
+        Solver steps of the run.
     """
 
     fell: bool
@@ -330,6 +334,8 @@ class WalkResult:
     q: np.ndarray = field(repr=False)
     q_ref: np.ndarray = field(repr=False)
     cpu_time: float = 0.0
+    displacement: np.ndarray = field(default_factory=lambda: np.zeros(3), repr=False)
+    steps: int = 0
 
     @property
     def success(self) -> bool:
@@ -376,13 +382,12 @@ def run_trajectory(
             qr.append(np.asarray(q, dtype=float))
     cpu = _time.process_time() - cpu0
     fell = sim.fallen
-    if p_start is None or p_end is None or fell:
-        dist = 0.0
-    else:
-        dist = float(p_end[0] - p_start[0])
+    disp = np.zeros(3) if p_start is None or p_end is None else p_end - p_start
+    dist = 0.0 if fell else float(disp[0])
     length = window[1] - window[0]
     return WalkResult(fell, sim.fall_time, dist, dist / length if length > 0 else 0.0, window,
-                      np.array(ts), np.array(pel), np.array(qs), np.array(qr), cpu)  # fmt: skip
+                      np.array(ts), np.array(pel), np.array(qs), np.array(qr), cpu, disp,
+                      int(sim.solver_statistics()["steps"]))  # fmt: skip
 
 
 def perturbed_runs(

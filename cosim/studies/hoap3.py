@@ -181,14 +181,15 @@ def _sim() -> HumanoidSim:
 def run_waveform(p55: np.ndarray, duration: float = 10.0, ramp: float = RAMP_S,
                  sim: HumanoidSim | None = None, record: bool = False,
                  base_velocity: np.ndarray | None = None, q_noise: np.ndarray | None = None,
-                 time_offset: float = 0.0) -> WalkResult:  # fmt: skip
+                 time_offset: float = 0.0, dt: float = 0.01) -> WalkResult:  # fmt: skip
     """Walk HOAP-3 with a 55-vector: crescendo over ``ramp`` s, then the waveform.
 
-    The speed is measured after the ramp. ``q_noise`` (rad) perturbs the start pose.
+    The speed is measured after the ramp. ``q_noise`` (rad) perturbs the start pose; ``dt``
+    is the set-point interval, s.
     """
     sim = sim or _sim()
     q_of_t = waveform_trajectory(p55, 0.0, ramp, time_offset=time_offset)
-    return run_trajectory(sim, q_of_t, duration, window=(ramp, duration), record=record,
+    return run_trajectory(sim, q_of_t, duration, window=(ramp, duration), dt=dt, record=record,
                           q0=q_noise, base_velocity=base_velocity)  # fmt: skip
 
 
@@ -197,17 +198,16 @@ def evaluate_genome(genome: np.ndarray, duration: float = 10.0 + RAMP_S) -> floa
 
     SPEC's distance start -> end in any direction (the forward speed is reported apart);
     0 when HOAP-3 falls or the simulation diverges, so a robot that stays up scores > 0.
+    The evaluation engine's task (:class:`cosim.learning.hoap3_task.Hoap3Task`) runs the
+    same walk and scores the forward distance by default.
     """
     from multibody import SimulationDiverged
 
     try:
-        r = run_waveform(np.asarray(genome, dtype=float), duration, record=True)
+        r = run_waveform(np.asarray(genome, dtype=float), duration, record=False)
     except SimulationDiverged:
         return 0.0
-    if r.fell or r.pelvis.shape[0] == 0:
-        return 0.0
-    k0 = int(np.searchsorted(r.t, RAMP_S))
-    return float(np.linalg.norm(r.pelvis[-1, :2] - r.pelvis[min(k0, len(r.t) - 1), :2]))
+    return 0.0 if r.fell else float(np.hypot(*r.displacement[:2]))
 
 
 #: Centre and half-width (rad) of the offset genes per joint kind: a knees-bent stance.
