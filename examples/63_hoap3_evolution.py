@@ -2,73 +2,93 @@
 
 The GA/ES hybrid of :mod:`cosim.learning.evolution` (thesis 5.3.1) evolves the reduced walking
 vector (period, 4 right-leg joints x 13, ankle-roll amplitudes) within the gene ranges of
-:func:`cosim.studies.hoap3.gene_space`. Fitness: the horizontal distance from start to end of the
-evaluation after the 4 s crescendo; a fall scores 0; the first generation is seeded only with
-random candidates above the threshold 0 (those that stay up). It is compared with the
-55-parameter fit of the model-based reference walk (example 62): the thesis found the
-evolved gait faster (about 0.1 against 0.05 m/s). Writes ``evolution_history.csv`` /
-``evolution.png`` (best and mean fitness per generation, Fig. 4.15), ``evolution.json``
-(best genome by gene name, its forward speed, the fit's), ``best.gif`` (a rendered clip of
-the best gait) and ``evolution_checkpoint.json`` (resume by running again with the same
-``--out``).
+:func:`cosim.studies.hoap3.gene_space`, on the evaluation engine: every generation is one batch
+of :class:`cosim.learning.hoap3_task.Hoap3Task` candidates (serial, local processes or Dask:
+``--engine --workers --scheduler``; the robot is built once per worker). Fitness: the forward
+distance of the pelvis over the evaluation after the 4 s crescendo; a fall is a ``"fell"``
+record with fitness 0. The first generation is seeded only with random candidates above the
+threshold 0 (a candidate that falls or walks backwards is replaced by a new random one,
+evaluated in the next batch), as SPEC says. The best gait is compared with the 55-parameter
+fit of the model-based reference walk (example 62) on the same task: the thesis found the
+evolved gait faster (about 0.1 against 0.05 m/s).
 
-Evaluations run one after the other through ``cosim.evolve``; the evaluation engine
-(``cosim.learning.evaluation``, batch evaluation on Dask) was not on main when this was
-written: :func:`fitness` is the one function to hand it (a genome in, a float out, it builds
-its own robot in the worker).
+Writes ``evolution_history.csv`` / ``evolution.png`` (best and mean fitness per generation,
+Fig. 4.15), ``comparison.csv`` (evolved vs fitted vs the thesis: forward speed, distance,
+falls), ``evolution.json`` (the summary, the best genome by gene name), ``best.gif`` (a rendered
+clip of the best gait) and ``evolution_checkpoint.json`` (written after every record; run
+again with the same ``--out`` to resume, on any engine: the result is the uninterrupted run's).
 
-Run: python examples/63_hoap3_evolution.py [--short] [--out DIR]
-short: population 6, 2 generations, 8 s evaluations, ~2 min here.
-full (SPEC): population 200, 23 generations, 14 s evaluations (4 s crescendo + 10 s): about
-4600 evaluations at ~2.5 s CPU each, ~3 h on one core (not run for the docs).
+Run: python examples/63_hoap3_evolution.py [--short] [--out DIR] [--engine dask --workers 2]
+short: population 6, 2 generations, 8 s evaluations (4 s crescendo + 4 s), ~1-2 min here.
+full (SPEC): population 200, 23 generations, 14 s evaluations (4 s crescendo + 10 s): 4600
+evaluations plus the seeding's replacements (about half of the random candidates fall or walk
+backwards: ~200 more). Measured 1.9-2.6 s CPU per 14 s evaluation that does not fall (falls end
+early), so ~3 CPU hours: ~1.5 h on two workers (``--engine process --workers 2``). Not run for
+the docs.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-from _common import cli, save_evolution_history, save_json
+from _common import cli, save_csv, save_evolution_history, save_json
 
+from cosim.learning.evaluation import SerialEngine, candidates_of
 from cosim.learning.evolution import EvolutionSettings, evolve
-from cosim.studies.hoap3 import RAMP_S, evaluate_genome, fit_reference, gene_space, run_waveform
-from multibody import Recording, RenderSettings, WalkPlan, load_humanoid, plan_walk
+from cosim.learning.hoap3_task import Hoap3Spec, Hoap3Task
+from cosim.studies.hoap3 import fit_reference, waveform_trajectory
+from multibody import (
+    Recording,
+    RenderSettings,
+    WalkPlan,
+    build_humanoid,
+    load_humanoid,
+    plan_walk,
+)
 
 THESIS_EVOLVED_M_S, THESIS_MODEL_M_S = 0.1, 0.05  # thesis Sec. 4.3
 
 
-def run(out_dir: str | Path, short: bool = False) -> dict:
-    """Evolve (or resume), write CSV/PNG/JSON/GIF into ``out_dir``; the JSON summary."""
+def settings_for(short: bool) -> EvolutionSettings:
+    """The evolution's settings: SPEC's HOAP-3 run, or the CI short mode."""
+    if short:
+        return EvolutionSettings(population=6, elites=1, generations=2, seed_threshold=0.0,
+                                 max_seed_tries=60, seed=0)  # fmt: skip
+    return EvolutionSettings(population=200, elites=4, generations=23, seed_threshold=0.0,
+                             max_seed_tries=4000, seed=0)  # fmt: skip
+
+
+def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
+    """Evolve (or resume) on ``engine`` (default serial); write the files into ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    duration = RAMP_S + (4.0 if short else 10.0)
-    settings = (
-        EvolutionSettings(population=6, elites=1, generations=2, seed_threshold=0.0,
-                          max_seed_tries=60, seed=0)
-        if short
-        else EvolutionSettings(population=200, elites=4, generations=23, seed_threshold=0.0,
-                               max_seed_tries=4000, seed=0)
-    )  # fmt: skip
-    space = gene_space()
-
-    def fitness(genome: np.ndarray) -> float:
-        return evaluate_genome(genome, duration)
-
-    res = evolve(fitness, space, settings, checkpoint=out / "evolution_checkpoint.json")
-    history = save_evolution_history(out, "evolution", res.history, "distance (m)",
+    task = Hoap3Task.build(Hoap3Spec(walk=4.0 if short else 10.0))
+    settings = settings_for(short)
+    engine = engine or SerialEngine()
+    res = evolve(task, task.space(), settings, checkpoint=out / "evolution_checkpoint.json",
+                 engine=engine)  # fmt: skip
+    history = save_evolution_history(out, "evolution", res.history, "forward distance (m)",
                                      "HOAP-3, 55 genes (Fig. 4.15 analogue)")  # fmt: skip
-    best = run_waveform(res.best_genome, duration, record=True)
+    # the evolved and the fitted model-based gait on the same task
     gait = plan_walk(load_humanoid("hoap3"), WalkPlan(n_steps=8))
     fitted = fit_reference(gait, n_starts=3 if short else 16)
-    model_based = run_waveform(fitted.vector, duration)
+    best_rec, fit_rec = SerialEngine().evaluate(
+        task, candidates_of([res.best_genome, fitted.vector], run_seed=settings.seed)
+    )
+    rows = [
+        ("evolved (best)", best_rec.metrics.get("speed_m_s", 0.0),
+         best_rec.metrics.get("forward_m", 0.0), best_rec.failure or "", THESIS_EVOLVED_M_S),
+        ("fitted model-based", fit_rec.metrics.get("speed_m_s", 0.0),
+         fit_rec.metrics.get("forward_m", 0.0), fit_rec.failure or "", THESIS_MODEL_M_S),
+    ]  # fmt: skip
+    save_csv(out / "comparison.csv",
+             ["gait", "forward_speed_m_s", "forward_m", "failure", "thesis_m_s"], rows)  # fmt: skip
     # a rendered clip of the best gait
-    from cosim.studies.hoap3 import _sim, waveform_trajectory
-
-    sim = _sim()
+    sim = build_humanoid(load_humanoid("hoap3"), task.spec.sim_settings())
     sim.reset()
     rec = Recording(sim)
-    q_of_t = waveform_trajectory(res.best_genome)
-    for k in range(int(round((3.0 if short else duration) / 0.01))):
+    q_of_t = waveform_trajectory(res.best_genome, ramp=task.spec.ramp)
+    for k in range(int(round((3.0 if short else task.spec.duration) / 0.01))):
         sim.set_targets(q_of_t(k * 0.01))
         if sim.advance(0.01):
             break
@@ -77,15 +97,16 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
     rec.save(out / "best.gif", RenderSettings(fps=20, view_radius=0.35, width=480, height=360))
     summary = {
         "settings": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
-        "evaluation_s": duration,
+        "engine": engine.name,
+        "evaluation_s": task.spec.duration,
         "evaluations": res.evaluations,
         "best_fitness_m": res.best_fitness,
-        "best_forward_speed_m_s": best.speed,
-        "best_fell": best.fell,
+        "best_forward_speed_m_s": best_rec.metrics.get("speed_m_s", 0.0),
+        "best_failure": best_rec.failure,
         "best_period_s": float(res.best_genome[0]),
-        "best_genome": dict(zip(space.names, map(float, res.best_genome), strict=True)),
-        "fitted_model_based_speed_m_s": model_based.speed,
-        "fitted_model_based_fell": model_based.fell,
+        "best_genome": dict(zip(task.names, map(float, res.best_genome), strict=True)),
+        "fitted_model_based_speed_m_s": fit_rec.metrics.get("speed_m_s", 0.0),
+        "fitted_model_based_failure": fit_rec.failure,
         "thesis_m_s": {"evolved": THESIS_EVOLVED_M_S, "model_based": THESIS_MODEL_M_S},
         "history": history,
     }
@@ -94,4 +115,4 @@ def run(out_dir: str | Path, short: bool = False) -> dict:
 
 
 if __name__ == "__main__":
-    cli(run, __doc__.splitlines()[0])
+    cli(run, __doc__.splitlines()[0], engine=True)

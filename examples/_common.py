@@ -50,17 +50,29 @@ def save_figure(fig, path: Path) -> Path:
     return Path(path)
 
 
-def cli(run: Callable[..., dict], description: str) -> None:
-    """Standard command line of an example: ``--out DIR`` and ``--short``."""
+def cli(run: Callable[..., dict], description: str, engine: bool = False) -> None:
+    """Standard command line of an example: ``--out DIR`` and ``--short``.
+
+    With ``engine``, also the evaluation engine's ``--engine --workers --scheduler
+    --eval-timeout`` (checked before any work); ``run`` then gets ``engine=`` the engine.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     ap = argparse.ArgumentParser(description=description)
     ap.add_argument("--out", type=Path, default=Path("out") / run.__module__)
     ap.add_argument("--short", action="store_true", help="short run (used by the tests)")
+    if engine:
+        from cosim.learning.evaluation import add_engine_arguments, engine_from_args
+
+        add_engine_arguments(ap)
     args = ap.parse_args()
     loco_io.clean_stale_temporaries(args.out)
-    summary = run(args.out, short=args.short)
+    if engine:
+        with engine_from_args(ap, args, progress=True) as eng:
+            summary = run(args.out, short=args.short, engine=eng)
+    else:
+        summary = run(args.out, short=args.short)
     print(json.dumps(summary, indent=2, default=_plain))
 
 
