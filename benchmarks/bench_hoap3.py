@@ -24,8 +24,9 @@ Prints ``BENCH <name> <value>`` lines (real-time factors in CPU time: the machin
 * ``hoap3_eval_speedup_dask_2``     :class:`cosim.learning.hoap3_task.Hoap3Task` on
   ``n`` equal candidates (the fitted gait): serial engine wall time / 2-worker Dask
   ``LocalCluster`` wall time, same run, workers warmed first (target >= 1.7; meaningful on two
-  free cores); ``hoap3_eval_per_s_dask_2`` the evaluations per wall second; the records of the
-  two engines are checked equal
+  free cores); ``..._cpu`` the serial CPU time over the busier worker's CPU time (what two
+  free cores would give; for a loaded machine); ``hoap3_eval_per_s_dask_2`` the evaluations
+  per wall second; the records of the two engines are checked equal
 * ``hoap3_eval_cpu_s``              CPU s of one serial evaluation (for the full evolution's
   budget)
 
@@ -123,18 +124,24 @@ def eval_speedup(n: int, walk_s: float) -> dict:
     wall_serial, cpu_serial = time.perf_counter() - w0, time.process_time() - c0
     with DaskEngine(workers=2) as dask:
         dask.evaluate(task, candidates_of([genome] * 4, run_seed=2))  # build on both workers
+        client = dask.client
+        cpu0 = client.run(time.process_time)
         w0 = time.perf_counter()
         rec_dask = dask.evaluate(task, cands)
         wall_dask = time.perf_counter() - w0
+        cpu1 = client.run(time.process_time)
+    worker_cpu = sorted(cpu1[w] - cpu0[w] for w in cpu0)
     same = [a.outcome() for a in rec_serial] == [b.outcome() for b in rec_dask]
     f = rec_serial[0]
     print(f"# {n} equal evaluations of {task.spec.duration} s (fitness {f.fitness:.4f} m, "
           f"{f.failure or 'ok'}): serial {wall_serial:.1f} s wall ({cpu_serial:.1f} s CPU), "
-          f"2 Dask workers {wall_dask:.1f} s wall; records identical: {same}; load average "
+          f"2 Dask workers {wall_dask:.1f} s wall (worker CPU {worker_cpu[0]:.1f}, "
+          f"{worker_cpu[-1]:.1f} s); records identical: {same}; load average "
           f"{os.getloadavg()[0]:.1f}")  # fmt: skip
     if not same:
         raise SystemExit("serial and Dask records differ")
-    return {"speedup": wall_serial / wall_dask, "eps": n / wall_dask, "cpu": cpu_serial / n}
+    return {"speedup": wall_serial / wall_dask, "eps": n / wall_dask, "cpu": cpu_serial / n,
+            "speedup_cpu": cpu_serial / worker_cpu[-1]}  # fmt: skip
 
 
 def main() -> None:
@@ -186,6 +193,7 @@ def main() -> None:
     print(f"BENCH hoap3_eval_cpu_s {ev['cpu']:.2f}")
     print(f"BENCH hoap3_eval_per_s_dask_2 {ev['eps']:.3f}")
     print(f"BENCH hoap3_eval_speedup_dask_2 {ev['speedup']:.2f}")
+    print(f"BENCH hoap3_eval_speedup_dask_2_cpu {ev['speedup_cpu']:.2f}")
 
 
 if __name__ == "__main__":

@@ -6,8 +6,11 @@ import numpy as np
 import pytest
 
 from multibody import (
+    FEED_KINDS,
+    HUMANOID_FEED,
     PreviewSettings,
     SettingsError,
+    SimSettings,
     WalkPlan,
     ZmpPreview,
     build_humanoid,
@@ -78,3 +81,55 @@ def test_reference_walk_walks_the_model(model, gait):
     expected = p.n_steps * p.step_length  # the feet's planned advance
     assert r.distance == pytest.approx(expected, rel=0.15)
     assert abs(r.pelvis[-1, 1]) < 0.03  # no large sideways drift
+
+
+def _walk(model, gait, settings):
+    sim = build_humanoid(model, settings)
+    p = gait.plan
+    r = run_trajectory(sim, gait.at, p.duration, window=(p.walk_start, p.duration))
+    return r, np.array([sim.sole_centre(s) for s in "rl"])
+
+
+def _check_against_stiff_reference(model, gait, feed):
+    settings = None if feed is None else SimSettings(feed=feed)
+    kind = feed or HUMANOID_FEED
+    r, feet = _walk(model, gait, settings)
+    ref, feet_ref = _walk(model, gait, SimSettings.reference(feed=kind))
+    assert not r.fell and not ref.fell
+    assert r.distance == pytest.approx(ref.distance, rel=0.05)  # issue 13/16: within 5 %
+    assert np.abs(feet - feet_ref)[:, :2].max() < 0.01  # m, final sole centres
+    n = min(len(r.pelvis), len(ref.pelvis))
+    assert np.mean(np.abs(r.pelvis[:n, 2] - ref.pelvis[:n, 2])) < 1e-3  # m, trunk height
+
+
+def test_default_feed_walk_is_within_5_pct_of_its_stiff_reference(model, gait):
+    assert build_humanoid(model).settings.feed_settings.kind == HUMANOID_FEED == "interpolate"
+    _check_against_stiff_reference(model, gait, None)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("feed", [k for k in FEED_KINDS if k != HUMANOID_FEED])
+def test_every_other_feed_walk_is_within_5_pct_of_its_stiff_reference(model, gait, feed):
+    _check_against_stiff_reference(model, gait, feed)
+
+
+def test_feeds_reach_the_servos_clipped_to_the_range(model):
+    hold = build_humanoid(model, SimSettings(feed="zero_hold"))
+    ramp = build_humanoid(model)
+    hi = np.array([j.q_max for j in model.joints])
+    target = np.where(np.arange(len(hi)) == 0, hi + 1.0, 0.05)  # joint 0 beyond its range
+    for sim in (hold, ramp):
+        sim.reset()
+        sim.set_targets(np.zeros(sim.n_joints))  # a master's first set-point, then 10 ms later
+        sim.advance(0.01)
+        sim.set_targets(target)
+    expect = np.minimum(target, hi)
+    np.testing.assert_allclose(hold.commanded_angles(), expect, atol=0)  # held at once
+    np.testing.assert_allclose(ramp.commanded_angles(), 0.0, atol=1e-15)  # ramp starts at 0
+    for sim in (hold, ramp):
+        sim.advance(0.005)
+    np.testing.assert_allclose(ramp.commanded_angles(), expect / 2, atol=1e-12)  # halfway
+    for sim in (hold, ramp):
+        sim.advance(0.005)
+        np.testing.assert_allclose(sim.commanded_angles(), expect, atol=1e-12)
+        assert np.all(sim.commanded_angles() <= hi)

@@ -9,6 +9,7 @@ import pytest
 from cosim.errors import EvolutionError
 from cosim.learning.evaluation import (
     Candidate,
+    DaskEngine,
     EvaluationError,
     SerialEngine,
     candidates_of,
@@ -65,13 +66,17 @@ def test_a_falling_candidate_is_a_fell_record_with_fitness_zero(task):
     assert 0.0 < rec.metrics["fall_time_s"] < SHORT.duration
 
 
-def test_serial_and_a_two_worker_local_cluster_give_identical_records(task, dask_engine):
+def test_serial_and_a_two_worker_local_cluster_give_identical_records(task):
     _, hi = task.bounds()
     cands = candidates_of(_rows(task, 3) + [hi], run_seed=5)
     serial = SerialEngine().evaluate(task, cands)
     kinds = [r.failure_kind for r in serial]
     assert kinds.count("fell") >= 1 and kinds.count(None) >= 2, kinds
-    got = dask_engine.evaluate(task, cands[::-1])[::-1]  # other order, two worker processes
+    # no timeout (the session's engine stops evaluations after 20 s; a loaded machine takes
+    # that long to import and build the robot in a fresh sandbox): evaluated inline
+    with DaskEngine(workers=2) as dask:
+        got = dask.evaluate(task, cands[::-1])[::-1]  # other order, two worker processes
+        assert len(set(dask.worker_pids())) == 2
     assert [r.outcome() for r in got] == [r.outcome() for r in serial]
 
 
