@@ -22,9 +22,9 @@ Run: python examples/63_hoap3_evolution.py [--short] [--out DIR] [--engine dask 
 short: population 6, 2 generations, 8 s evaluations (4 s crescendo + 4 s), ~1-2 min here.
 full (SPEC): population 200, 23 generations, 14 s evaluations (4 s crescendo + 10 s): 4600
 evaluations plus the seeding's replacements (about half of the random candidates fall or walk
-backwards: ~200 more). Measured 1.9-2.6 s CPU per 14 s evaluation that does not fall (falls end
-early), so ~3 CPU hours: ~1.5 h on two workers (``--engine process --workers 2``). Not run for
-the docs.
+backwards). Measured 2.8-4.4 s CPU per 14 s evaluation that does not fall at load average 10
+(falls end early, ~1 s): 3.5-5 CPU hours at that load, about half on two free workers
+(``--engine process --workers 2``). Not run for the docs.
 """
 
 from __future__ import annotations

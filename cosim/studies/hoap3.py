@@ -7,9 +7,10 @@
   by the symmetry map, the ankle roll on the hip roll's shape).
 * :func:`waveform_trajectory` turns a 55-vector into set-points with the thesis's crescendo:
   from the standing pose the set-points grow linearly into the waveform over ``ramp`` s.
-* :func:`evaluate_genome` walks a fresh HOAP-3 with a 55-vector and scores the forward
-  distance (0 after a fall): the fitness of the model-free evolution (:func:`gene_space`,
-  ``cosim.evolve``).
+* :func:`evaluate_genome` walks HOAP-3 with a 55-vector and scores the horizontal distance
+  after the crescendo (0 after a fall); the model-free evolution runs the same walk as
+  :class:`cosim.learning.hoap3_task.Hoap3Task` on the evaluation engine (forward distance,
+  falls as ``"fell"`` records) over the genes of :func:`gene_space`.
 
 Joint conventions are the model's (``multibody/humanoids/hoap3.toml``): pitch joints of the
 left leg equal the right leg's half a period later (sign +1), roll joints are mirrored
