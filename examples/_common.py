@@ -67,9 +67,10 @@ def cli(run: Callable[..., dict], description: str, engine: bool = False) -> Non
 
         add_engine_arguments(ap)
     args = ap.parse_args()
+    eng = engine_from_args(ap, args, progress=True) if engine else None  # exit 2 before work
     loco_io.clean_stale_temporaries(args.out)
-    if engine:
-        with engine_from_args(ap, args, progress=True) as eng:
+    if eng is not None:
+        with eng:
             summary = run(args.out, short=args.short, engine=eng)
     else:
         summary = run(args.out, short=args.short)

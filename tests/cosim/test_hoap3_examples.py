@@ -35,6 +35,27 @@ def test_waveform_fit_example_short(tmp_path, load_example):
 @pytest.mark.slow
 def test_evolution_example_short(tmp_path, load_example):
     s = load_example("63_hoap3_evolution.py").run(tmp_path, short=True)
+    assert s["engine"] == "serial"
     assert s["evaluations"] >= 12 and s["best_fitness_m"] > 0.0
-    for f in ("evolution.png", "evolution_history.csv", "evolution.json", "best.gif"):
+    # the best genome re-evaluated on the same task gives its fitness back (forward distance)
+    assert s["best_forward_speed_m_s"] * 4.0 == pytest.approx(s["best_fitness_m"], abs=1e-12)
+    for f in ("evolution.png", "evolution_history.csv", "evolution.json", "best.gif",
+              "comparison.csv"):  # fmt: skip
         assert (tmp_path / f).stat().st_size > 100
+    again = load_example("63_hoap3_evolution.py").run(tmp_path, short=True)  # from the checkpoint
+    assert again["best_fitness_m"] == s["best_fitness_m"]
+    assert again["evaluations"] == s["evaluations"]
+
+
+def test_evolution_example_rejects_bad_engine_flags(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "examples" / "63_hoap3_evolution.py"
+    out = tmp_path / "out"
+    p = subprocess.run([sys.executable, str(script), "--out", str(out), "--engine", "serial",
+                        "--workers", "0"], capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert p.returncode == 2
+    assert "--workers must be >= 1, got 0" in p.stderr and "Traceback" not in p.stderr
+    assert not out.exists()
