@@ -2,7 +2,8 @@
 
 The evaluations here build robots and load controller libraries on first use inside the
 sandbox, which on a loaded machine takes longer than the parent fixture's 20 s: a generous
-timeout keeps the sandboxed path without flaky timeouts.
+timeout keeps the sandboxed path without flaky timeouts. Module scope: the cluster (and its
+sandboxes, with their built robots) is gone before the other modules run.
 """
 
 import pytest
@@ -10,7 +11,7 @@ import pytest
 from cosim.learning.evaluation import DaskEngine
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def dask_engine():
     with DaskEngine(workers=2, timeout=180.0) as engine:
         yield engine
