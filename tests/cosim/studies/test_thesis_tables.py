@@ -214,18 +214,16 @@ def test_sine_short_mode_on_a_dask_cluster_and_resume(tmp_path, load_example):
 
 def test_fourier_short_mode(tmp_path, load_example):
     ex = load_example("81_thesis_fourier_tables.py")
-    assert ex.main(["--short", "--out", str(tmp_path), "--engine", "serial"]) == 0
+    # the Minibot's two entries run in test_all_studies_in_one_command
+    argv = ["--short", "--out", str(tmp_path), "--engine", "serial", "--configs", "ybot,lizard"]
+    assert ex.main(argv) == 0
     s = json.loads((tmp_path / "fourier_tables.json").read_text())
-    assert list(s["speeds"]) == ["ffc_minibot", "tfc_minibot", "ffc_ybot", "tfc_ybot", "tfc_lizard"]
+    assert list(s["speeds"]) == ["ffc_ybot", "tfc_ybot", "tfc_lizard"]
+    assert [s["speeds"][k]["thesis_table"] for k in s["speeds"]] == ["3.16", "3.17", "3.18"]
     sizes = {k: len(v["params"]) for k, v in s["best"].items()}
     assert (tmp_path / "fourier_trajectories.png").stat().st_size > 20000  # Figs. 3.11-3.14
-    assert sizes == {
-        "ffc_minibot": 9,
-        "tfc_minibot": 13,
-        "ffc_ybot": 17,
-        "tfc_ybot": 25,
-        "tfc_lizard": 37,
-    }  # SPEC 2.3: ffc Y-bot 17, tfc Y-bot 25, tfc Lizard 37
+    # SPEC 2.3: ffc Y-bot 17, tfc Y-bot 25, tfc Lizard 37
+    assert sizes == {"ffc_ybot": 17, "tfc_ybot": 25, "tfc_lizard": 37}
     assert s["speeds"]["tfc_ybot"]["seeded"] and not s["speeds"]["ffc_ybot"]["seeded"]
     # the seeded first generation holds only candidates above the threshold (0.01 cm/s here)
     seeded = json.loads((tmp_path / "best" / "fourier_tfc_ybot.json").read_text())
@@ -314,6 +312,10 @@ def test_all_studies_in_one_command(tmp_path):
         assert (tmp_path / study / table).stat().st_size > 50, study
     s = json.loads((tmp_path / "fourier" / "fourier_tables.json").read_text())
     assert list(s["speeds"]) == ["ffc_minibot", "tfc_minibot"]  # the Minibot's entries only
+    assert {k: len(v["params"]) for k, v in s["best"].items()} == {
+        "ffc_minibot": 9,
+        "tfc_minibot": 13,
+    }
 
 
 def test_python_m_entry_answers_help():
