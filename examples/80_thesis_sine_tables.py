@@ -10,7 +10,7 @@ Writes ``sine_parameters.csv`` (Tables 3.3-3.7, 3.9), ``sine_phase_differences.c
 checkpoints under ``checkpoints/``, trials under ``trials/`` (a rerun resumes).
 
 Full mode (default): population 50, 10 generations (R), 10 s evaluations, 10 trials;
-about 70 CPU min (see docs/thesis-tables.md). Short mode (--short): seconds.
+about 90 CPU min, ~45 min on two workers (docs/thesis-tables.md). Short mode (--short): seconds.
 
 Run: python examples/80_thesis_sine_tables.py [--short] [--configs all] [--out DIR]
      [--engine dask --workers N | --scheduler tcp://host:8786]

@@ -7,7 +7,8 @@ is evaluated 10 times from perturbed starts (mean and SD speed).
 
 Writes ``fourier_parameters.csv``, ``fourier_speeds.csv/.png`` and ``fourier_tables.json``.
 
-Full mode (default): population 50, 10 generations (R), 10 s evaluations, 10 trials.
+Full mode (default): population 50, 10 generations (R), 10 s evaluations, 10 trials;
+about 65-90 CPU min (docs/thesis-tables.md).
 Short mode (--short): seconds.
 
 Run: python examples/81_thesis_fourier_tables.py [--short] [--configs all] [--out DIR]

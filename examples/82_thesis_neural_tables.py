@@ -11,7 +11,8 @@ the first trial of each robot's own controller.
 Writes ``table_3_26.csv/.png``, ``neural_phase_differences.csv``, ``neural_tables.json``.
 
 Full mode (default): population 50, 10 generations (R), 10 s evolution evaluations,
-10 x 100 s trials per cell. Short mode (--short): seconds.
+10 x 100 s trials per cell; about 80-160 CPU min (docs/thesis-tables.md). Short mode
+(--short): seconds.
 
 Run: python examples/82_thesis_neural_tables.py [--short] [--configs all] [--out DIR]
      [--engine dask --workers N | --scheduler tcp://host:8786]

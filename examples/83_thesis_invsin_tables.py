@@ -8,7 +8,8 @@ Writes ``table_3_28.csv/.png``, ``invsin_phase_differences.csv``, ``invsin_param
 and ``invsin_tables.json``.
 
 Full mode (default): population 50, 10 generations (R), 10 s evolution evaluations,
-10 x 100 s trials. Short mode (--short): seconds.
+10 x 100 s trials; about 50 CPU min (docs/thesis-tables.md). Short mode (--short):
+seconds.
 
 Run: python examples/83_thesis_invsin_tables.py [--short] [--configs all] [--out DIR]
      [--engine dask --workers N | --scheduler tcp://host:8786]
