@@ -438,7 +438,13 @@ def _speed_rows(speeds: dict[str, dict], thesis: dict | None) -> list[list]:
     return rows
 
 
-def _speed_figure(path: Path, speeds: dict[str, dict], thesis: dict | None, title: str) -> None:
+def _speed_figure(
+    path: Path,
+    speeds: dict[str, dict],
+    thesis: dict | None,
+    title: str,
+    labels: dict[str, str] | None = None,
+) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -466,7 +472,7 @@ def _speed_figure(path: Path, speeds: dict[str, dict], thesis: dict | None, titl
             label="thesis",
             color="grey",
         )
-    ax.set_xticks(x, keys, rotation=20)
+    ax.set_xticks(x, [(labels or {}).get(k, k) for k in keys], rotation=20, fontsize=8)
     ax.set(ylabel="speed (cm/s), mean +- SD", title=title)
     ax.legend(frameon=False)
     fig.tight_layout()
@@ -626,13 +632,17 @@ def _sine(run: _Run) -> dict:
         ["entry", "mean_cm_s", "sd_cm_s", "thesis_mean_cm_s", "thesis_sd_cm_s", "failures"],
         _speed_rows(speeds, thesis),
     )
-    _speed_figure(out / "table_3_11.png", speeds, thesis, "Table 3.11: sinusoidal controller")
     ours = {k: s["mean_cm_s"] for k, s in speeds.items()}
     gaits = {
         e.key: lizard_gait(speeds[e.key]["direction_deg"])
         for e in entries
         if e.morphology == "lizard"
     }
+    told = {"lizard": "forward", "lizard_2": "lateral"}
+    labels = {k: f"{k}\nours {g}, thesis {told[k]}" for k, g in gaits.items()}
+    _speed_figure(
+        out / "table_3_11.png", speeds, thesis, "Table 3.11: sinusoidal controller", labels
+    )
     summary = _common_summary(run) | {
         "parameter_tables": params,
         "phase_differences_rad": phases,
