@@ -75,13 +75,13 @@ def test_failing_nan_hung_and_crashing_candidates_become_records(which, request)
         engine = SerialEngine(timeout=2.0)
     else:
         engine = request.getfixturevalue(f"{which}_engine")
-        engine.timeout = 2.0
+    old, engine.timeout = engine.timeout, 2.0
     cands = candidates_of([[p] for p in FAILURE_PARAMS], run_seed=1)
     t0 = time.perf_counter()
     try:
         recs = engine.evaluate(FAILING, cands)
     finally:
-        engine.timeout = 20.0
+        engine.timeout = old
     assert time.perf_counter() - t0 < 40.0  # the hour-long hang was stopped
     assert [r.failure_kind for r in recs] == EXPECTED
     for r in recs:
