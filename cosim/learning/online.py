@@ -14,7 +14,11 @@ paper's tol_Brent 0.05 and tol_Powell 0.02 become scipy's ``xtol`` on the parame
 [0, 1] and ``ftol``, (R)). Every evaluation is appended to a JSON log written atomically; a
 stopped run given the same log replays the logged evaluations (Powell's path is deterministic)
 and continues where it stopped, with the robot starting from rest at the first new evaluation
-(its first upload and settle time cover that start).
+(its first upload and settle time cover that start), or, with ``resume="exact"``, after
+driving the robot through the logged evaluations again (each checked against the log), so
+that the resumed run equals the uninterrupted one. The paper's experiments as tasks of the
+evaluation engine (repeated runs, the grid, the frequency sweep) are in
+:mod:`cosim.learning.online_tasks`; reference ``docs/online.md``.
 
 Any CPG robot: the robot's CPG is the morphology's connection graph (loops closed by the
 space) and the searched vector is the space's. A *space* is any object with ``names``,
