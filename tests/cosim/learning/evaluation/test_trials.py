@@ -56,6 +56,10 @@ def test_start_spread_trials_are_seeded_and_vary():
     # the start angles are the candidate's stream 0 (uniform in +-spread), nothing else
     want = Candidate(WALK, run_seed=3, trial=1).stream(0).uniform(-0.4, 0.4, 2)
     assert starts[1] == want.tolist()
+    # a spread beyond the servo range: the start angles are the clipped ones
+    wide = GaitTask.build(GaitSpec(morphology="minibot", duration=0.1, start_spread=3.0))
+    got = SerialEngine().evaluate(wide, trials)
+    assert all(abs(v) <= math.pi / 2 + 1e-12 for r in got for v in r.metrics["start_angles_rad"])
     # without a spread: no draw, the built pose
     plain = GaitTask.build(GaitSpec(morphology="minibot", duration=0.3))
     r = SerialEngine().evaluate(plain, trials[:2])
@@ -114,3 +118,11 @@ def test_trial_spec_checks():
         GaitSpec(tip_check=0.0)
     assert GaitSpec(control_step=0.03, duration=0.3).tip_every == 3  # 0.1 s rounded
     assert GaitSpec(tip_check=0.001).tip_every == 1
+
+
+def test_candidate_sub_streams_are_deterministic_and_independent():
+    c = Candidate((0.0,), run_seed=7, generation=1, index=2, trial=3)
+    a, b = c.stream(0).random(4), c.stream(1).random(4)
+    assert np.array_equal(a, Candidate((1.0,), 7, 1, 2, 3).stream(0).random(4))  # not params
+    assert not np.array_equal(a, b) and not np.array_equal(a, c.rng().random(4))
+    assert not np.array_equal(a, Candidate((0.0,), 7, 1, 2, 4).stream(0).random(4))  # trial
