@@ -240,7 +240,8 @@ class OnlineRobot:
         corner (``corners="all"``): the snake's modules tip far enough onto their sides for
         those corners to touch. The divergence limits are tightened to 2 m/s and 60 rad/s
         (a crawling module moves below 1 m/s and 15 rad/s), so a numerical glitch is caught
-        and the interval solved again (see ``docs/notes/cosim-learning.md``).
+        and the interval solved again (see ``docs/notes/cosim-learning.md``). That is
+        ``multibody.SimSettings.online()``, whose 5 ms step is validated on the YaMoR robots.
     link : cosim.LinkSettings, optional
         Settings of every link between the modules' oscillators (default: direct).
     seed : int
@@ -270,7 +271,7 @@ class OnlineRobot:
         omega: float | None = None,
         rng: np.random.Generator | None = None,
     ) -> None:
-        from multibody import ContactSettings, SimSettings
+        from multibody import SimSettings
 
         if not (upload_s >= 0 and settle_s >= 0 and window_s > 0 and dt > 0):
             raise EvolutionError(
@@ -282,9 +283,7 @@ class OnlineRobot:
         self.space = space or SnakeParameters()
         self.omega = None if omega is None else float(omega)
         if settings is None:
-            settings = SimSettings(
-                contact=ContactSettings(corners="all"), max_speed=2.0, max_angular_speed=60.0
-            )
+            settings = SimSettings.online()
         plant = RobotPlant("plant", morphology, settings, dt)
         n = plant.sim.n_joints
         self.n_joints = n
