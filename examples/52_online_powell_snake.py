@@ -15,9 +15,9 @@ the grid's best 2.06 cm/s.
 
 Full mode (the paper's settings): 6 runs of up to 120 evaluations of 23 s (the paper's runs
 converged within 19-36 min, 50-95 evaluations) plus 81 grid points of 15 s. One 23 s snake
-evaluation costs about 4 CPU s here (loaded machine, 2 cores), so about 6 x 90 x 4 s = 36 CPU
-min for Powell and 81 x 2.6 s = 4 CPU min for the grid: about 20 min on two workers
-(``--engine process --workers 2`` or ``--engine dask``). Runs checkpoint: run again with the
+evaluation costs about 1.5 CPU s here (``SimSettings.online()``, loaded machine, 2 cores), so
+about 6 x 90 x 1.5 s = 14 CPU min for Powell and 81 x 1 s for the grid: about 8-15 min on two
+workers (``--engine process --workers 2`` or ``--engine dask``). Runs checkpoint: run again with the
 same ``--out`` to resume (finished runs and grid points from ``*_records.json``, a run's own
 evaluations from ``logs/``).
 

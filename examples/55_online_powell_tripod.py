@@ -13,8 +13,9 @@ random initial CPG phases. The paper: fastest gaits about 5.5 cm/s, final ones a
 
 Full mode (the paper's settings): 6 runs of up to 300 evaluations of 23 s (the paper's runs
 converged after 41-93 min of robot time, 107-243 evaluations). One 23 s tripod evaluation
-costs 5-8 CPU s here (loaded machine), so a run of ~200 evaluations is ~20-27 CPU min and the
-six runs about 1-1.5 h on two workers (``--engine dask`` or ``--engine process --workers 2``).
+costs about 2.3 CPU s here (``SimSettings.online()``, loaded machine; 4.2 s with the former
+2 ms step), so a run of ~200 evaluations is ~8 CPU min and the six runs about 25-40 min on two
+workers (``--engine dask`` or ``--engine process --workers 2``).
 Run again with the same ``--out`` to resume (finished runs from
 ``online_tripod_records.json``, a run's evaluations from ``logs/``).
 

@@ -11,8 +11,9 @@ index seeding the random start and the initial CPG phases. The paper: good gaits
 3.5 cm/s (Table 4: v_maxval 2.7-4.5, v_final 2.0-3.7 cm/s, t_final 30-95 min).
 
 Full mode (the paper's settings): 6 runs of up to 300 evaluations of 23 s (the paper's runs
-converged after 30-95 min, 78-248 evaluations). One 23 s quadruped evaluation costs 6-10 CPU
-s here (loaded machine), so the six runs take about 1-2 h on two workers (``--engine dask``).
+converged after 30-95 min, 78-248 evaluations). One 23 s quadruped evaluation costs about
+2.5 CPU s here (``SimSettings.online()``, loaded machine; 6.6 s with the former 2 ms step), so
+the six runs take about 30-45 min on two workers (``--engine dask``).
 The two best final gaits feed example 57 (``--gaits <out>/online_quadruped_summary.json``).
 Run again with the same ``--out`` to resume.
 

@@ -16,9 +16,9 @@ seed 2026; 15 s from rest, seeded phases; 1.47 and 0.91 cm/s at omega = 0.6 pi),
 full quadruped search is not run here.
 
 Full mode: 2 gaits x 9 frequencies (0.10, 0.15, ..., 0.50) x 6 trials = 108 evaluations of
-15 s; a 15 s quadruped evaluation costs about 4 CPU s here (loaded machine), so about 7 CPU
-min, 4 min on two workers. Finished candidates are kept in ``frequency_records.json``; run
-again with the same ``--out`` to resume.
+15 s; a 15 s quadruped evaluation costs about 1.6 CPU s here (``SimSettings.online()``,
+loaded machine), so about 3 CPU min, 2 min on two workers. Finished candidates are kept in
+``frequency_records.json``; run again with the same ``--out`` to resume.
 
 Writes speed_vs_frequency.{csv,json,png}.
 
