@@ -7,8 +7,8 @@ vector of :func:`cosim.studies.hoap3.gene_space` (period, four right-leg joints 
 ankle-roll amplitudes). Each evaluation resets HOAP-3 to the straight standing pose, grows
 the waveform in from it over the crescendo (``ramp``, thesis 4.3) and walks ``walk`` more
 seconds with set-points every ``control_step``; the robot is built once per worker process
-(keyed by model and settings) and reset for every candidate, so equal candidates give equal records on any
-engine and number of workers.
+(keyed by model and settings) and reset for every candidate, so equal candidates give equal
+records on any engine and number of workers.
 
 Fitness (``Hoap3Spec.fitness``): ``"forward"`` (default), the pelvis's forward (x)
 displacement over the scored window, m, clipped at 0 (a robot walking backwards scores 0);
