@@ -4,7 +4,9 @@ Exudyn fails rarely on stick/slip and servo-saturation kinks (its step size shri
 minimum without Newton converging), from the solver's internal history rather than from the
 physics; an interval can also end in a numerical blow-up. Solving the interval again from its
 start state with a freshly initialised solver resolves both: first with the run's settings,
-then with full Newton at a quarter of the step. Both are the validated model.
+then with full Newton at a quarter of the step, last with full Newton at a twentieth of it
+(a 5 ms step, ``SimSettings.online()``, once needed the last: YaMoR tripod, 2026-12-17). All
+are the validated model (a smaller step only brings it closer to the stiff reference).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from multibody._solver import Integrator, State
 from multibody.errors import SimulationDiverged
 
 #: (modified Newton, step factor) of the retries, in order.
-RETRIES = ((True, 1.0), (False, 0.25))
+RETRIES = ((True, 1.0), (False, 0.25), (False, 0.05))
 
 
 def solve_interval(
@@ -48,8 +50,8 @@ def solve_interval(
     raise SimulationDiverged(
         f"robot {robot!r}: Exudyn solver failed at t = {t_fail:.4f} s ({reason}), also when "
         f"the interval from t = {t0:.4f} s was solved again with a fresh solver and with full "
-        "Newton at a quarter of the step; try SolverSettings with a smaller step_size or the "
-        "'default' contact preset",
+        "Newton at a quarter and a twentieth of the step; try SolverSettings with a smaller "
+        "step_size or the 'default' contact preset",
         t_fail,
         "solver",
     )
@@ -65,7 +67,7 @@ def _solve_again(
 ) -> bool:
     """Re-initialise at ``t0`` from ``start`` and solve to ``t_end``; restore the run's settings.
 
-    At most two extra initialisations, only after a failure.
+    At most two extra initialisations per retry, only after a failure.
     """
     integ.init(start, t0, modified_newton, step_factor)
     ok = integ.solve_to(t_end)

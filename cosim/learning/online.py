@@ -301,9 +301,17 @@ class OnlineRobot:
         if x0 is None:
             phi = 0.0 if rng is None else rng.uniform(0.0, 2 * math.pi, n)
             x0 = self.net.initial_state(phi=phi, r=0.0)
-        x0 = self.net.check_state(x0)
-        self.cpg = distributed_cpg(self.net, self.p, x0, link=link, step=dt)
-        m = Master(tick=0.001, seed=seed)
+        self._x0 = self.net.check_state(x0)
+        self._morphology, self._settings, self._link, self._seed = morphology, settings, link, seed
+        self._time_offset = 0.0
+        self.last_failure: str | None = None
+        self.divergences: list[dict] = []
+        self._assemble(plant, self.p)
+
+    def _assemble(self, plant, p: np.ndarray) -> None:
+        # the oscillators (at the initial state) over their links, the body, the master
+        self.cpg = distributed_cpg(self.net, p, self._x0, link=self._link, step=self.dt)
+        m = Master(tick=0.001, seed=self._seed)
         self.cpg.add_to(m)
         m.add(plant)
         self.cpg.drive(m, "plant.q_ref")
@@ -311,6 +319,17 @@ class OnlineRobot:
         m.initialize()
         self.master = m
         self.plant = plant
+
+    def _restart(self, x: np.ndarray, at: float) -> None:
+        """A fresh body at rest and the oscillators at their initial state, running ``x``.
+
+        What an operator does when the robot got stuck: put it back and go on. Robot time
+        goes on from ``at`` (s), where the failure stopped it.
+        """
+        self._time_offset = float(at)
+        plant = RobotPlant("plant", self._morphology, self._settings, self.dt)
+        self.p = self.parameters(x)
+        self._assemble(plant, self.p)
 
     def _at_rest(self, p: np.ndarray) -> np.ndarray:
         out = p.copy()
@@ -324,8 +343,8 @@ class OnlineRobot:
 
     @property
     def time(self) -> float:
-        """Robot time (s) since the start; it never goes back."""
-        return self.master.now * self.master.tick
+        """Robot time (s) since the start; it never goes back (not even over a restart)."""
+        return self._time_offset + self.master.now * self.master.tick
 
     def parameters(self, x: np.ndarray) -> np.ndarray:
         """CPG network parameter vector of the space's vector ``x`` (units of the space)."""
@@ -343,14 +362,30 @@ class OnlineRobot:
         return self.plant.y["position"][:2].copy()
 
     def evaluate(self, x: np.ndarray) -> float:
-        """Upload ``x`` (the old gait runs on), settle, measure; return the speed (m/s)."""
-        self.run(self.upload_s)  # the old gait runs while the new parameters travel
-        self.p = self.parameters(x)
-        self.cpg.set_parameters(self.net, self.p)
-        self.run(self.settle_s)
-        self.master.restart_metric("window")
-        self.run(self.window_s)
-        return float(self.master.metric("window").value())
+        """Upload ``x`` (the old gait runs on), settle, measure; return the speed (m/s).
+
+        A simulation that fails beyond the body's recovery (:class:`multibody.SimulationDiverged`)
+        scores 0 (as the thesis scores a fall) and is noted in :attr:`last_failure` and
+        :attr:`divergences`; the robot is then restarted at rest with ``x`` running
+        (:meth:`_restart`), so the search goes on.
+        """
+        from multibody import SimulationDiverged
+
+        self.last_failure = None
+        try:
+            self.run(self.upload_s)  # the old gait runs while the new parameters travel
+            self.p = self.parameters(x)
+            self.cpg.set_parameters(self.net, self.p)
+            self.run(self.settle_s)
+            self.master.restart_metric("window")
+            self.run(self.window_s)
+            return float(self.master.metric("window").value())
+        except SimulationDiverged as exc:
+            self.last_failure = f"diverged: {str(exc).splitlines()[0]}"
+            at = self._time_offset + float(exc.time)  # the body's clock started at the offset
+            self.divergences.append({"time_s": at, "failure": self.last_failure})
+            self._restart(np.asarray(x, dtype=float), at)
+            return 0.0
 
 
 @dataclass
@@ -460,6 +495,8 @@ class _Log:
         entry = {"x": [float(v) for v in x]}
         entry.update({n: float(v) for n, v in zip(self.names, x, strict=True)})
         entry.update({"speed": speed, "time_s": self.offset + robot.time, "replayed": False})
+        if getattr(robot, "last_failure", None):
+            entry["failure"] = robot.last_failure
         self.entries.append(entry)
         if self.path is not None:
             rows = [{k: v for k, v in e.items() if k != "replayed"} for e in self.entries]

@@ -113,3 +113,47 @@ def test_links_apply_while_the_snake_moves():
     assert 0.2 < sum(v["lost"] for v in pr.values()) / sent < 0.4
     assert totals["lost"] > 0 and v_direct > 0 and v_lossy > 0
     assert abs(v_lossy - v_direct) > 1e-4  # the links changed the gait
+
+
+def test_a_simulation_failure_scores_zero_and_the_robot_restarts_at_rest(tmp_path):
+    """A failure beyond the body's recovery does not end the search: the evaluation scores 0,
+    the robot is put back at rest running the same parameters, and robot time goes on."""
+    from multibody import SimulationDiverged
+
+    robot = OnlineRobot(upload_s=1.0, settle_s=1.0, window_s=1.0)
+    x = np.array([0.59, 0.81])
+    first = robot.evaluate(x)
+    t1, old_sim = robot.time, robot.sim
+    advance, calls = old_sim.advance, [0]
+
+    def failing(dt):
+        calls[0] += 1
+        if calls[0] == 50:
+            raise SimulationDiverged("robot 'yamor_snake': injected failure", old_sim.time, "solver")
+        advance(dt)
+
+    old_sim.advance = failing
+    assert robot.evaluate(x) == 0.0
+    assert robot.last_failure.startswith("diverged: robot 'yamor_snake': injected failure")
+    assert robot.divergences[0]["time_s"] == pytest.approx(t1 + 0.5, abs=0.011)
+    assert robot.sim is not old_sim and robot.time == pytest.approx(robot.divergences[0]["time_s"])
+    again = robot.evaluate(x)  # a fresh body at rest with x running from the start: it crawls
+    assert again > 0.5 * first > 0.01 and robot.last_failure is None
+    assert robot.time == pytest.approx(t1 + 0.5 + 3.0, abs=0.011)
+    # through the search's log: the failed evaluation is marked
+    robot = OnlineRobot(upload_s=0.5, settle_s=0.5, window_s=0.5)
+    sim, calls[0] = robot.sim, 0
+    advance = sim.advance
+
+    def failing_once(dt):
+        calls[0] += 1
+        if calls[0] == 20:
+            raise SimulationDiverged("injected", sim.time, "solver")
+        advance(dt)
+
+    sim.advance = failing_once
+    log = tmp_path / "log.json"
+    powell_online(robot, start=(0.3, 1.0), max_evaluations=3, log=log)
+    entries = json.loads(log.read_text())["evaluations"]
+    assert entries[0]["speed"] == 0.0 and entries[0]["failure"].startswith("diverged: injected")
+    assert all("failure" not in e for e in entries[1:]) and len(entries) == 3

@@ -109,7 +109,7 @@ def test_failed_interval_is_solved_again_and_the_run_continues():
     assert np.linalg.norm(d) > 0.01
 
 
-def test_second_retry_uses_full_newton_then_gives_up_with_a_clear_error():
+def test_later_retries_use_full_newton_then_give_up_with_a_clear_error():
     sim, solver, _ = _crawl(fail_at={50, 51})  # the first retry fails too
     assert sim.solver_statistics()["recoveries"] == 2
     assert sim.time == pytest.approx(2.0, abs=1e-12)
@@ -120,12 +120,16 @@ def test_second_retry_uses_full_newton_then_gives_up_with_a_clear_error():
     iterations, jacobians = solver.work[53]
     assert jacobians < iterations
     sim = build_robot(load_morphology("minibot"), SimSettings())
-    sim._integ.solver = _FailingSolver(sim._integ.solver, {10, 11, 12})
+    sim._integ.solver = _FailingSolver(sim._integ.solver, {10, 11, 12, 13})
     with pytest.raises(SimulationDiverged, match="solved again with a fresh solver") as err:
         _drive(sim, 100)
     assert err.value.body == "solver"
     assert 0.1 <= err.value.time <= 0.11
-    assert sim.solver_statistics()["recoveries"] == 2
+    assert sim.solver_statistics()["recoveries"] == 3
+    # the third retry (full Newton at a twentieth of the step) rescues what the second cannot
+    sim, solver, _ = _crawl(fail_at={50, 51, 52})
+    assert sim.solver_statistics()["recoveries"] == 3
+    assert sim.time == pytest.approx(2.0, abs=1e-12)
 
 
 def test_an_interval_that_ends_diverged_is_solved_again():
@@ -133,7 +137,7 @@ def test_an_interval_that_ends_diverged_is_solved_again():
     assert sim.solver_statistics()["recoveries"] == 1 and solver.calls == 201
     np.testing.assert_allclose(d, _mirror(80), rtol=0, atol=1e-12)
     sim = build_robot(load_morphology("minibot"), SimSettings())
-    sim._integ.solver = _FailingSolver(sim._integ.solver, (), blow_up_at={30, 31, 32})
+    sim._integ.solver = _FailingSolver(sim._integ.solver, (), blow_up_at={30, 31, 32, 33})
     with pytest.raises(SimulationDiverged, match="has speed 100 m/s") as err:
         _drive(sim, 100)
     assert err.value.time == pytest.approx(0.31)  # the end of the interval that blew up
