@@ -14,7 +14,9 @@ running engine, as in an evolution of many generations. Prints
 * ``BENCH engines_identical 1`` (0 when any record differs between the engines, wall times
   aside),
 
-and the machine's load average (the speed-ups need two idle cores).
+``BENCH machine_speedup_2 <x>``: two pure-Python processes side by side against one after the
+other in this run (:mod:`_machine`), the ceiling the machine gave the engines, and the
+machine's load average (the speed-ups need two idle cores).
 
 Usage: ``python benchmarks/bench_evaluation.py [--quick] [--candidates N]``.
 """
@@ -26,6 +28,7 @@ import os
 import time
 
 import numpy as np
+from _machine import parallel_ceiling
 
 from cosim.learning.evaluation import (
     DaskEngine,
@@ -110,6 +113,7 @@ def main() -> None:
     print(f"BENCH eval_speedup_dask_2 {t_serial / t_dask:.2f}")
     print(f"BENCH dask_overhead_ms_per_task {(t_dask_triv - t_serial_triv) / n_trivial * 1e3:.2f}")
     print(f"BENCH engines_identical {int(same)}")
+    print(f"BENCH machine_speedup_2 {parallel_ceiling():.2f}")  # what the machine allowed
 
 
 if __name__ == "__main__":

@@ -8,13 +8,15 @@ Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
 * ``minibot_env_steps_per_wall_s`` the same per wall second (for comparison)
 * ``minibot_env_rtf``          simulated seconds per CPU second in those steps
 * ``qlearning_serial_wall_s`` / ``qlearning_dask2_wall_s``  wall time of the same
-  independent learning runs (Minibot, different seeds: 6 of 15 s quick, 8 of 60 s full) as
-  tasks of the evaluation engine, on its serial engine in this process and on its Dask engine
-  (a ``LocalCluster`` of 2 worker processes, 1 thread each; cluster start-up and the workers'
-  imports excluded, both warmed the same way)
+  independent learning runs (Minibot, different seeds: 6 of 80 s quick, about 4 CPU s each;
+  8 of 300 s full) as tasks of the evaluation engine, on its serial engine in this process
+  and on its Dask engine (a ``LocalCluster`` of 2 worker processes, 1 thread each; cluster
+  start-up and the workers' imports excluded, both warmed the same way)
 * ``qlearning_speedup_dask_2`` their ratio (target >= 1.7 on 2 free cores)
 * ``qlearning_engines_identical`` 1 when every run's Q-table (SHA-256) and learnt time agree
   between the engines (the benchmark fails otherwise)
+* ``machine_speedup_2``        two pure-Python processes side by side against one after the other,
+  this run (:mod:`_machine`): the ceiling the machine gave the engines at that moment
 * ``load_avg_1min``            the machine's 1-minute load average at the end (2 cores)
 
 Usage: ``python benchmarks/bench_qlearning.py [--quick]`` (quick: about 2-4 min when loaded).
@@ -29,6 +31,7 @@ import time
 from dataclasses import dataclass, replace
 
 import numpy as np
+from _machine import parallel_ceiling
 
 from cosim.learning.envs import LocomotionEnv
 from cosim.learning.evaluation import Candidate, DaskEngine, SerialEngine, TaskResult
@@ -112,7 +115,8 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     a = ap.parse_args()
     figures = env_throughput(150 if a.quick else 1500)
-    figures.update(dask_speedup(6, 15.0) if a.quick else dask_speedup(8, 60.0))
+    figures.update(dask_speedup(6, 80.0) if a.quick else dask_speedup(8, 300.0))
+    figures["machine_speedup_2"] = parallel_ceiling()
     figures["load_avg_1min"] = os.getloadavg()[0]
     for k, v in figures.items():
         print(f"BENCH {k} {v:.4g}")

@@ -129,7 +129,8 @@ def test_a_simulation_failure_scores_zero_and_the_robot_restarts_at_rest(tmp_pat
     def failing(dt):
         calls[0] += 1
         if calls[0] == 50:
-            raise SimulationDiverged("robot 'yamor_snake': injected failure", old_sim.time, "solver")
+            msg = "robot 'yamor_snake': injected failure"
+            raise SimulationDiverged(msg, old_sim.time, "solver")
         advance(dt)
 
     old_sim.advance = failing
