@@ -42,6 +42,7 @@ import os
 import time
 
 import numpy as np
+from _machine import parallel_ceiling
 
 from multibody import (
     FEED_KINDS,
@@ -193,6 +194,7 @@ def main() -> None:
     print(f"BENCH hoap3_eval_cpu_s {ev['cpu']:.2f}")
     print(f"BENCH hoap3_eval_per_s_dask_2 {ev['eps']:.3f}")
     print(f"BENCH hoap3_eval_speedup_dask_2 {ev['speedup']:.2f}")
+    print(f"BENCH machine_speedup_2 {parallel_ceiling():.2f}")  # what the machine allowed
     print(f"BENCH hoap3_eval_speedup_dask_2_cpu {ev['speedup_cpu']:.2f}")
 
 
