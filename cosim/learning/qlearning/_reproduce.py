@@ -195,8 +195,12 @@ def sine_gait_speed(
     pop = population or (3 if short else 50)
     gens = generations or (1 if short else 10)
     es = EvolutionSettings(population=pop, elites=1 if short else 2, generations=gens, seed=seed)
+    from multibody import SimSettings
+
+    # the learning task names a contact preset; the gait task takes its corners
+    corners = SimSettings(contact=contact).contact_settings.corners
     task = GaitTask.build(
-        GaitSpec(configuration, "sinusoidal", duration, cof, contact_corners=contact)
+        GaitSpec(configuration, "sinusoidal", duration, cof, contact_corners=corners)
     )
     space = GeneSpace(task.names, task.lower, task.upper)
     res = evolve(task, space, es, checkpoint, engine=engine)
@@ -205,6 +209,8 @@ def sine_gait_speed(
         "population": es.population,
         "generations": es.generations,
         "crawl_s": duration,
+        "contact_corners": corners,
+        "failures": sum(1 for e in res.log if e.get("failure")),
         "speed_cm_s": 100 * res.best_fitness / duration,
         "genome": dict(zip(task.names, np.asarray(res.best_genome).tolist(), strict=True)),
     }

@@ -12,7 +12,9 @@ def _check(s, tmp_path, name, counts):
     assert run["learn_time_s"] >= 20.0 - 1e-9 and run["steps"] > 10
     fe = run["final_eval"]
     assert fe["duration_s"] > 0 and set(fe["oscillation"]) == set(run["oscillation_names"])
-    assert s["evolved_sine_here"]["evaluations"] == 3
+    sine = s["evolved_sine_here"]
+    assert sine["evaluations"] == 3 and sine["failures"] < 3  # the sine gait ran on this plant
+    assert sine["contact_corners"] == "bottom"  # the learning task's "default" contact preset
     assert s["thesis_evolved_sine_cm_s"] > 3.0
     for f in ("qlearning_curves.png", "qlearning_eval.png", "qlearning_episodes.csv"):
         assert (tmp_path / "seed0" / f).stat().st_size > 100
