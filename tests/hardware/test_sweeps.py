@@ -29,14 +29,14 @@ def test_cli_records_sweeps_that_recover_the_board_calibration(tmp_path, truth, 
     csv_path = tmp_path / "sweeps.csv"
     with SimulatedBoard.on_pty(config, calibration=truth) as board:
         args = [board.device, "--addresses", "4,6", "-o", str(csv_path), "--step", "10"]
-        assert sweeps.main([*args, "--sweeps", "2", "--settle", "30ms", "--timeout", "3s"]) == 0
+        assert sweeps.main([*args, "--sweeps", "2", "--settle", "80ms", "--timeout", "3s"]) == 0
     assert "wrote" in capsys.readouterr().out
     data = read_sweeps_csv(csv_path)  # the CSV reader's segment checks pass
     assert data.servos == ["4", "6"] and len(data) == 2 * 2 * 2 * 19
     one = data.for_servo(4)
     assert list(one.direction[:19]) == ["up"] * 19 and list(one.direction[19:38]) == ["down"] * 19
     np.testing.assert_array_equal(one.angle_deg[:19], np.arange(0.0, 181.0, 10.0))
-    assert np.all(np.diff(one.time_s) > 0.02)  # board read times, at least the settling apart
+    assert np.all(np.diff(one.time_s) > 0.07)  # board read times, at least the settling apart
     assert np.all(one.reading == np.round(one.reading))
 
     out = tmp_path / "calibration.json"
