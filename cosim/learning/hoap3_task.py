@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cosim.learning.evaluation.records import (
+    BoundedVector,
     Candidate,
     EvaluationError,
     EvaluationFailed,
@@ -102,7 +103,7 @@ class Hoap3Spec:
 
 
 @dataclass(frozen=True)
-class Hoap3Task:
+class Hoap3Task(BoundedVector):
     """Picklable HOAP-3 walking evaluation (build it with :meth:`build`).
 
     Attributes
@@ -133,15 +134,6 @@ class Hoap3Task:
         from cosim.learning.evolution import GeneSpace
 
         return GeneSpace(self.names, self.lower, self.upper)
-
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(lower, upper)`` of the parameter vector."""
-        return np.array(self.lower), np.array(self.upper)
-
-    @property
-    def size(self) -> int:
-        """Length of the parameter vector (55)."""
-        return len(self.names)
 
     def __call__(self, candidate: Candidate) -> TaskResult:
         """Walk HOAP-3 with the candidate's 55-vector (on a worker); see the module text."""

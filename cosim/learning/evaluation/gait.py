@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from .phases import phase_statistics
-from .records import Candidate, EvaluationError, EvaluationFailed, TaskResult
+from .records import BoundedVector, Candidate, EvaluationError, EvaluationFailed, TaskResult
 from .spaces import SPACES, SearchSpace, make_space
 
 __all__ = ["CompiledSource", "GaitSpec", "GaitTask", "controller_kinds"]
@@ -253,7 +253,7 @@ class CompiledSource:
 
 
 @dataclass(frozen=True)
-class GaitTask:
+class GaitTask(BoundedVector):
     """Picklable evaluation of a controller on a robot (build it with :meth:`build`).
 
     Attributes
@@ -328,15 +328,6 @@ class GaitTask:
     def full_names(self) -> tuple[str, ...]:
         """Names of the controller's full parameter vector."""
         return self.names if self.space is None else self.space.layout
-
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(lower, upper)`` of the parameter vector."""
-        return np.array(self.lower), np.array(self.upper)
-
-    @property
-    def size(self) -> int:
-        """Length of the parameter vector."""
-        return len(self.names)
 
     def __call__(self, candidate: Candidate) -> TaskResult:
         """Evaluate one candidate (on a worker): fitness = distance start -> end, m."""

@@ -24,6 +24,7 @@ from ...errors import CosimError
 
 __all__ = [
     "FAILURE_KINDS",
+    "BoundedVector",
     "Candidate",
     "EngineError",
     "EvaluationError",
@@ -32,6 +33,22 @@ __all__ = [
     "TaskResult",
     "candidates_of",
 ]
+
+class BoundedVector:
+    """``bounds()`` and ``size`` of a task whose candidates are bounded parameter vectors.
+
+    For frozen dataclasses with the fields ``names``, ``lower`` and ``upper`` (tuples).
+    """
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lower, upper)`` of the parameter vector."""
+        return np.array(self.lower), np.array(self.upper)
+
+    @property
+    def size(self) -> int:
+        """Length of the parameter vector."""
+        return len(self.names)
+
 
 #: Failure kinds (the text before the first ``":"`` of :attr:`EvaluationRecord.failure`).
 FAILURE_KINDS = ("fell", "diverged", "nan", "timeout", "error", "crashed", "lost", "skipped")
