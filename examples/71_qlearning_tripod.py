@@ -8,7 +8,7 @@ processes, each checkpointed in ``<out>/seed<k>/``: run again with the same ``--
 ``qlearning_tripod.json`` (counts, the thesis's figures, the learnt speed against a sine gait
 evolved on this plant and the thesis's Table 3.11).
 
-Run: python examples/70_qlearning_tripod.py [--short] [--out DIR] [--budget S] [--period S]
+Run: python examples/71_qlearning_tripod.py [--short] [--out DIR] [--budget S] [--period S]
 """
 
 from __future__ import annotations
