@@ -34,6 +34,9 @@ def _reproduce_args(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     ap.add_argument("--budget", type=_positive, default=None, help="wall s per run and session")
     ap.add_argument("--period", type=_positive, default=None, help="learning period, s")
+    ap.add_argument("--velocity-scale", type=_positive, default=None, metavar="S",
+                    help="reward exp(S * v_f), v_f in m/s (default 1: the thesis's reward in "
+                         "m/s; 100 rewards cm/s); the output folder must match the scale")
     add_engine_arguments(ap, default="dask")
 
 
@@ -58,7 +61,7 @@ def reproduce_cli(run, description: str, argv: list[str] | None = None) -> None:
     out = a.out or Path("out") / run.__module__
     with engine:
         s = run(out, short=a.short, seeds=tuple(a.seeds), budget_s=a.budget,
-                learning_period=a.period, engine=engine)
+                learning_period=a.period, engine=engine, velocity_scale=a.velocity_scale)
     print(json.dumps({k: v for k, v in s.items() if k != "runs"}, indent=2, default=str))
 
 

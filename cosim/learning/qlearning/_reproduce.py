@@ -226,6 +226,7 @@ def reproduce(
     learning_period: float | None = None,
     engine=None,
     scheduler: str | None = None,
+    velocity_scale: float | None = None,
 ) -> dict:
     """Q-learning of a configuration with the thesis's settings, several seeds, and a comparison.
 
@@ -251,6 +252,10 @@ def reproduce(
     scheduler : str, optional
         Dask: a running scheduler (``tcp://host:port`` or a scheduler file) instead of a
         ``LocalCluster``.
+    velocity_scale : float, optional
+        Overrides the reward's scale, ``exp(velocity_scale * v_f)`` with ``v_f`` in m/s (the
+        thesis's unit is lost; default 1 s/m, 100 rewards the speed in cm/s). A checkpoint of
+        another scale is refused, so use a new ``out_dir``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -263,6 +268,8 @@ def reproduce(
         st = replace(st, learning_period=float(learning_period))
     if not short:
         st = replace(st, eval_every=50)
+    if velocity_scale is not None:
+        st = replace(st, task=replace(st.task, velocity_scale=float(velocity_scale)))
     from contextlib import nullcontext
 
     from cosim.learning.evaluation import Engine, make_engine
@@ -302,6 +309,7 @@ def reproduce(
         "counts": runs[0]["counts"],
         "thesis": THESIS_CHAPTER6.get(configuration),
         "learning_period_s": st.learning_period,
+        "velocity_scale": st.task.velocity_scale,
         "complete": all(r["complete"] for r in runs),
         "learnt_so_far_s": [r["learn_time_s"] for r in runs],
         "wall_s": wall,

@@ -20,12 +20,23 @@ def _check(s, tmp_path, name, counts):
         assert (tmp_path / "seed0" / f).stat().st_size > 100
     saved = json.loads((tmp_path / f"qlearning_{name}.json").read_text())
     assert saved["counts"] == c
+    assert run["settings"]["task"]["velocity_scale"] == s["velocity_scale"]
 
 
 def test_minibot_short(tmp_path, load_example, capsys):
     s = load_example("70_qlearning_minibot.py").run(tmp_path, short=True, seeds=(0,), workers=0)
     _check(s, tmp_path, "minibot", (49, 9, 361))
     assert "minibot: 49 states, 9 actions, 361 state-action pairs" in capsys.readouterr().out
+
+
+def test_velocity_scale_reaches_the_reward(tmp_path, load_example):
+    ex = load_example("70_qlearning_minibot.py")
+    s = ex.run(tmp_path, short=True, seeds=(0,), workers=0, velocity_scale=100.0)
+    _check(s, tmp_path, "minibot", (49, 9, 361))
+    assert s["velocity_scale"] == 100.0
+    with pytest.raises(SystemExit) as e:  # a non-positive scale is refused before any work
+        ex.reproduce_cli(ex.run, "x", ["--out", str(tmp_path / "bad"), "--velocity-scale", "0"])
+    assert e.value.code == 2 and not (tmp_path / "bad").exists()
 
 
 @pytest.mark.slow
