@@ -441,8 +441,36 @@ def _csv(cols: tuple[str, ...], rows: list[tuple]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot_curves(episode_rows, eval_rows, path: Path, title: str = "") -> Path:
-    """Reward and speed per episode with the greedy evaluations, as a PNG (atomic)."""
+def _robust_limits(episodes: np.ndarray, greedy: np.ndarray) -> tuple[float, float] | None:
+    """Y limits that show every greedy point and the central 98 % of the episode points."""
+    parts = [greedy[np.isfinite(greedy)]]
+    e = episodes[np.isfinite(episodes)]
+    if e.size:
+        parts.append(np.percentile(e, [1.0, 99.0]))
+    v = np.concatenate(parts) if parts else np.empty(0)
+    if not v.size:
+        return None
+    lo, hi = float(v.min()), float(v.max())
+    pad = 0.08 * (hi - lo) if hi > lo else max(0.05 * abs(hi), 0.05)
+    return lo - pad, hi + pad
+
+
+def _running_mean(x: np.ndarray, n: int) -> np.ndarray:
+    """Trailing mean over the last ``n`` values (fewer at the start)."""
+    c = np.cumsum(np.insert(x, 0, 0.0))
+    k = np.arange(1, x.size + 1)
+    lo = np.maximum(k - n, 0)
+    return (c[k] - c[lo]) / (k - lo)
+
+
+def plot_curves(episode_rows, eval_rows, path: Path, title: str = "", window: int = 20) -> Path:
+    """Reward and speed against learning time, as a PNG (atomic).
+
+    Per episode (epsilon-greedy) as points with their trailing mean over ``window`` episodes,
+    and the periodic greedy evaluations. The y range shows every greedy point and the central
+    98 % of the episodes (short flipped episodes reach tens of cm/s); how many episode points
+    lie outside is written in the panel.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -450,21 +478,35 @@ def plot_curves(episode_rows, eval_rows, path: Path, title: str = "") -> Path:
 
     ep = np.asarray(episode_rows, dtype=float).reshape(-1, len(EPISODE_COLUMNS))
     ev = np.asarray(eval_rows, dtype=float).reshape(-1, len(EVAL_COLUMNS))
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
-    if ep.size:
-        ax1.plot(ep[:, 1], ep[:, 5], ".", ms=3, label="episode (epsilon-greedy)")
-        ax2.plot(ep[:, 1], 100 * ep[:, 6], ".", ms=3, label="episode (epsilon-greedy)")
-    if ev.size:
-        ax1.plot(ev[:, 1], ev[:, 4], "o-", label="greedy evaluation")
-        ax2.plot(ev[:, 1], 100 * ev[:, 5], "o-", label="greedy evaluation")
-    ax1.set_ylabel("mean reward per step")
-    ax2.set_ylabel("forward speed, cm/s")
-    ax2.set_xlabel("simulated learning time, s")
-    ax1.legend(fontsize=8)
-    ax1.set_title(title)
-    for ax in (ax1, ax2):
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    panels = (
+        (axes[0], 5, 4, 1.0, "mean reward per step"),
+        (axes[1], 6, 5, 100.0, "forward speed, cm/s"),
+    )
+    for ax, ep_col, ev_col, scale, label in panels:
+        e = scale * ep[:, ep_col] if ep.size else np.empty(0)
+        g = scale * ev[:, ev_col] if ev.size else np.empty(0)
+        if e.size:
+            ax.plot(ep[:, 1], e, ".", ms=2, color="0.6", label="episode (epsilon-greedy)")
+            ax.plot(ep[:, 1], _running_mean(e, window), "-", lw=1.2, color="C0",
+                    label=f"episodes, mean of the last {window}")
+        if g.size:
+            ax.plot(ev[:, 1], g, "o-", ms=4, color="C1", label="greedy evaluation")
+        lim = _robust_limits(e, g)
+        if lim is not None:
+            ax.set_ylim(*lim)
+            off = int(((e < lim[0]) | (e > lim[1])).sum())
+            if off:
+                ax.text(0.99, 0.02, f"{off} episode(s) off scale", transform=ax.transAxes,
+                        ha="right", va="bottom", fontsize=8, color="0.35")
+        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    fig.tight_layout()
+    axes[1].set_xlabel("simulated learning time, s")
+    axes[0].set_title(title)
+    handles, labels = axes[0].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
