@@ -37,6 +37,9 @@ def _reproduce_args(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--velocity-scale", type=_positive, default=None, metavar="S",
                     help="reward exp(S * v_f), v_f in m/s (default 1: the thesis's reward in "
                          "m/s; 100 rewards cm/s); the output folder must match the scale")
+    ap.add_argument("--q0", type=_positive, default=None, metavar="Q",
+                    help="initial Q value (default 20, optimistic; 10 = 1/(1-gamma) is the "
+                         "value of standing still); the output folder must match")
     add_engine_arguments(ap, default="dask")
 
 
@@ -61,7 +64,8 @@ def reproduce_cli(run, description: str, argv: list[str] | None = None) -> None:
     out = a.out or Path("out") / run.__module__
     with engine:
         s = run(out, short=a.short, seeds=tuple(a.seeds), budget_s=a.budget,
-                learning_period=a.period, engine=engine, velocity_scale=a.velocity_scale)
+                learning_period=a.period, engine=engine, velocity_scale=a.velocity_scale,
+                q0=a.q0)
     print(json.dumps({k: v for k, v in s.items() if k != "runs"}, indent=2, default=str))
 
 

@@ -227,6 +227,7 @@ def reproduce(
     engine=None,
     scheduler: str | None = None,
     velocity_scale: float | None = None,
+    q0: float | None = None,
 ) -> dict:
     """Q-learning of a configuration with the thesis's settings, several seeds, and a comparison.
 
@@ -256,6 +257,11 @@ def reproduce(
         Overrides the reward's scale, ``exp(velocity_scale * v_f)`` with ``v_f`` in m/s (the
         thesis's unit is lost; default 1 s/m, 100 rewards the speed in cm/s). A checkpoint of
         another scale is refused, so use a new ``out_dir``.
+    q0 : float, optional
+        Overrides the initial action value (R: 20). Above ``1/(1 - gamma)`` (10) it is
+        optimistic, and an optimism of ``q0 - 10`` decays only by ``1 - alpha (1 - gamma)``
+        (0.99) per visit of a pair; ``10`` is the value of standing still. Refused checkpoints
+        as for ``velocity_scale``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -270,6 +276,8 @@ def reproduce(
         st = replace(st, eval_every=50)
     if velocity_scale is not None:
         st = replace(st, task=replace(st.task, velocity_scale=float(velocity_scale)))
+    if q0 is not None:
+        st = replace(st, q=replace(st.q, q0=float(q0)))
     from contextlib import nullcontext
 
     from cosim.learning.evaluation import Engine, make_engine
@@ -310,6 +318,7 @@ def reproduce(
         "thesis": THESIS_CHAPTER6.get(configuration),
         "learning_period_s": st.learning_period,
         "velocity_scale": st.task.velocity_scale,
+        "q0": st.q.q0,
         "complete": all(r["complete"] for r in runs),
         "learnt_so_far_s": [r["learn_time_s"] for r in runs],
         "wall_s": wall,

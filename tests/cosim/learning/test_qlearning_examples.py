@@ -21,6 +21,7 @@ def _check(s, tmp_path, name, counts):
     saved = json.loads((tmp_path / f"qlearning_{name}.json").read_text())
     assert saved["counts"] == c
     assert run["settings"]["task"]["velocity_scale"] == s["velocity_scale"]
+    assert run["settings"]["q"]["q0"] == s["q0"]
 
 
 def test_minibot_short(tmp_path, load_example, capsys):
@@ -29,13 +30,16 @@ def test_minibot_short(tmp_path, load_example, capsys):
     assert "minibot: 49 states, 9 actions, 361 state-action pairs" in capsys.readouterr().out
 
 
-def test_velocity_scale_reaches_the_reward(tmp_path, load_example):
+def test_reward_scale_and_q0_reach_the_learner(tmp_path, load_example):
     ex = load_example("70_qlearning_minibot.py")
-    s = ex.run(tmp_path, short=True, seeds=(0,), workers=0, velocity_scale=100.0)
+    s = ex.run(tmp_path, short=True, seeds=(0,), workers=0, velocity_scale=100.0, q0=10.0)
     _check(s, tmp_path, "minibot", (49, 9, 361))
-    assert s["velocity_scale"] == 100.0
+    assert s["velocity_scale"] == 100.0 and s["q0"] == 10.0
     with pytest.raises(SystemExit) as e:  # a non-positive scale is refused before any work
         ex.reproduce_cli(ex.run, "x", ["--out", str(tmp_path / "bad"), "--velocity-scale", "0"])
+    assert e.value.code == 2 and not (tmp_path / "bad").exists()
+    with pytest.raises(SystemExit) as e:
+        ex.reproduce_cli(ex.run, "x", ["--out", str(tmp_path / "bad"), "--q0", "-1"])
     assert e.value.code == 2 and not (tmp_path / "bad").exists()
 
 
