@@ -14,7 +14,7 @@ import multiprocessing as mp
 import statistics
 import time
 
-__all__ = ["parallel_ceiling"]
+__all__ = ["interleaved", "parallel_ceiling"]
 
 
 def _spin(n: int) -> float:
@@ -44,3 +44,40 @@ def parallel_ceiling(n: int = 6_000_000, repeats: int = 3) -> float:
             pool.map(_spin, [n, n], chunksize=1)
             ratios.append(serial / (time.perf_counter() - t))
     return statistics.median(ratios)
+
+
+def interleaved(engines: dict, task, candidates: list, round_size: int) -> tuple[dict, dict]:
+    """Wall time of every engine on the same candidates, measured in alternating rounds.
+
+    The batch is cut into rounds of ``round_size`` candidates; in each round every engine
+    evaluates that round (the order rotates from round to round), so a drift of the machine's
+    speed over minutes (2x here) falls on all engines alike instead of on whichever ran last.
+
+    Parameters
+    ----------
+    engines : dict
+        Name -> a started, warmed :class:`cosim.learning.evaluation.Engine`.
+    task : callable
+        The evaluation task.
+    candidates : list of Candidate
+        The batch; every engine evaluates all of it.
+    round_size : int
+        Candidates per round (``2 x workers`` keeps each worker busy).
+
+    Returns
+    -------
+    walls : dict
+        Name -> total wall time over the rounds, s.
+    records : dict
+        Name -> records in the candidates' order.
+    """
+    names = list(engines)
+    walls = dict.fromkeys(names, 0.0)
+    records: dict = {k: [] for k in names}
+    for r, i in enumerate(range(0, len(candidates), round_size)):
+        chunk = candidates[i : i + round_size]
+        for k in names[r % len(names):] + names[: r % len(names)]:
+            t = time.perf_counter()
+            records[k] += engines[k].evaluate(task, chunk)
+            walls[k] += time.perf_counter() - t
+    return walls, records

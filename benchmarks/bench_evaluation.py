@@ -1,7 +1,9 @@
 """Evaluation engines: Y-bot 10 s evaluations of the compiled sine controller, same run.
 
 The same batch of candidates (sinusoidal gaits within a crawling range, 13 parameters) is
-evaluated by the serial engine, a 2-process pool and a 2-worker Dask ``LocalCluster``. Each
+evaluated by the serial engine, a 2-process pool and a 2-worker Dask ``LocalCluster``, in
+rounds of 4 candidates with the three engines taking turns in each round (the shared machine's
+speed drifts up to 2x over minutes; alternating puts the drift on all three alike). Each
 engine is started and warmed up first (imports, the robot built, the controller library
 loaded on every worker) with short evaluations, so the figures are the batch throughput of a
 running engine, as in an evolution of many generations. Prints
@@ -28,7 +30,7 @@ import os
 import time
 
 import numpy as np
-from _machine import parallel_ceiling
+from _machine import interleaved, parallel_ceiling
 
 from cosim.learning.evaluation import (
     DaskEngine,
@@ -66,11 +68,11 @@ def timed(engine, task, cands) -> tuple[float, list]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="6 candidates, 100 trivial tasks")
+    ap.add_argument("--quick", action="store_true", help="8 candidates, 100 trivial tasks")
     ap.add_argument("--candidates", type=int, default=None, help="10 s evaluations per engine")
     ap.add_argument("--duration", type=float, default=10.0, help="simulated s per evaluation")
     args = ap.parse_args()
-    n = args.candidates or (6 if args.quick else 16)
+    n = args.candidates or (8 if args.quick else 16)
     n_trivial = 100 if args.quick else 400
     if n < 1:
         ap.error(f"--candidates must be >= 1, got {n}")
@@ -84,22 +86,20 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()}")
 
     serial = SerialEngine()
-    serial.evaluate(warm, warm_cands)
-    t_serial, r_serial = timed(serial, task, cands)
-    t_serial_triv, _ = timed(serial, trivial, trivial_cands)
-    print(f"serial: {n} x {args.duration:g} s in {t_serial:.2f} s{per_eval(r_serial)}")
-
-    with ProcessEngine(workers=2) as proc:
-        proc.evaluate(warm, warm_cands)
-        t_proc, r_proc = timed(proc, task, cands)
-    print(f"process x2: {t_proc:.2f} s{per_eval(r_proc)}")
-
-    with DaskEngine(workers=2) as dask:
-        dask.evaluate(warm, warm_cands)
-        t_dask, r_dask = timed(dask, task, cands)
+    with ProcessEngine(workers=2) as proc, DaskEngine(workers=2) as dask:
+        engines = {"serial": serial, "process": proc, "dask": dask}
+        for e in engines.values():
+            e.evaluate(warm, warm_cands)
+        walls, recs = interleaved(engines, task, cands, round_size=4)
+        t_serial_triv, _ = timed(serial, trivial, trivial_cands)
         dask.evaluate(trivial, trivial_cands[:10])
         t_dask_triv, _ = timed(dask, trivial, trivial_cands)
+    t_serial, t_proc, t_dask = walls["serial"], walls["process"], walls["dask"]
+    r_serial, r_proc, r_dask = recs["serial"], recs["process"], recs["dask"]
+    print(f"serial: {n} x {args.duration:g} s in {t_serial:.2f} s{per_eval(r_serial)}")
+    print(f"process x2: {t_proc:.2f} s{per_eval(r_proc)}")
     print(f"dask x2: {t_dask:.2f} s{per_eval(r_dask)}; trivial x{n_trivial}: {t_dask_triv:.3f} s")
+    print("(rounds of 4 candidates, the three engines alternating in each round)")
 
     same = all(
         a.outcome() == b.outcome() == c.outcome()

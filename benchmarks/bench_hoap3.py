@@ -42,7 +42,7 @@ import os
 import time
 
 import numpy as np
-from _machine import parallel_ceiling
+from _machine import interleaved, parallel_ceiling
 
 from multibody import (
     FEED_KINDS,
@@ -109,7 +109,11 @@ def feed_comparison(gaits: dict, reps: int) -> dict:
 
 
 def eval_speedup(n: int, walk_s: float) -> dict:
-    """Serial vs 2-worker Dask on ``n`` equal HOAP-3 walking candidates (the fitted gait)."""
+    """Serial vs 2-worker Dask on ``n`` equal HOAP-3 walking candidates (the fitted gait).
+
+    In rounds of four, the engines taking turns (:func:`_machine.interleaved`); the serial
+    CPU time is this process's over the rounds (its Dask client's share is milliseconds).
+    """
     from cosim.learning.evaluation import DaskEngine, SerialEngine, candidates_of
     from cosim.learning.hoap3_task import Hoap3Spec, Hoap3Task
     from cosim.studies.hoap3 import fit_reference
@@ -120,17 +124,14 @@ def eval_speedup(n: int, walk_s: float) -> dict:
     cands = candidates_of([genome] * n, run_seed=1)
     serial = SerialEngine()
     serial.evaluate(task, cands[:1])  # build the robot in this process
-    w0, c0 = time.perf_counter(), time.process_time()
-    rec_serial = serial.evaluate(task, cands)
-    wall_serial, cpu_serial = time.perf_counter() - w0, time.process_time() - c0
     with DaskEngine(workers=2) as dask:
         dask.evaluate(task, candidates_of([genome] * 4, run_seed=2))  # build on both workers
         client = dask.client
-        cpu0 = client.run(time.process_time)
-        w0 = time.perf_counter()
-        rec_dask = dask.evaluate(task, cands)
-        wall_dask = time.perf_counter() - w0
-        cpu1 = client.run(time.process_time)
+        cpu0, c0 = client.run(time.process_time), time.process_time()
+        walls, recs = interleaved({"serial": serial, "dask": dask}, task, cands, 4)
+        cpu1, cpu_serial = client.run(time.process_time), time.process_time() - c0
+    wall_serial, wall_dask = walls["serial"], walls["dask"]
+    rec_serial, rec_dask = recs["serial"], recs["dask"]
     worker_cpu = sorted(cpu1[w] - cpu0[w] for w in cpu0)
     same = [a.outcome() for a in rec_serial] == [b.outcome() for b in rec_dask]
     f = rec_serial[0]

@@ -31,7 +31,7 @@ import time
 from dataclasses import dataclass, replace
 
 import numpy as np
-from _machine import parallel_ceiling
+from _machine import interleaved, parallel_ceiling
 
 from cosim.learning.envs import LocomotionEnv
 from cosim.learning.evaluation import Candidate, DaskEngine, SerialEngine, TaskResult
@@ -80,20 +80,20 @@ def _warm() -> None:
 
 
 def dask_speedup(n_runs: int, period: float) -> dict[str, float]:
-    """Serial vs the evaluation engine's 2-worker Dask ``LocalCluster``, same runs."""
+    """Serial vs the evaluation engine's 2-worker Dask ``LocalCluster``, same runs.
+
+    In rounds of two runs, the engines taking turns (:func:`_machine.interleaved`).
+    """
     st = replace(thesis_settings("minibot", learning_period=period, eval_every=0))
     st = replace(st, task=replace(st.task, episode_duration=min(15.0, period)))
     task = _LearnTask(st)
     cands = [Candidate((float(s),), 0, 0, s) for s in range(n_runs)]
     _warm()
-    w0 = time.perf_counter()
-    serial = SerialEngine().evaluate(task, cands)
-    serial_wall = time.perf_counter() - w0
-    with DaskEngine(workers=2) as engine:
-        engine.client.run(_warm)  # both workers, not just the first to answer
-        w0 = time.perf_counter()
-        par = engine.evaluate(task, cands)
-        dask_wall = time.perf_counter() - w0
+    with DaskEngine(workers=2) as dask:
+        dask.client.run(_warm)  # both workers, not just the first to answer
+        walls, recs = interleaved({"serial": SerialEngine(), "dask": dask}, task, cands, 2)
+    serial, par = recs["serial"], recs["dask"]
+    serial_wall, dask_wall = walls["serial"], walls["dask"]
     identical = all(
         a.metrics["table_sha256"] == b.metrics["table_sha256"] and a.fitness == b.fitness
         for a, b in zip(serial, par, strict=True)
