@@ -11,7 +11,8 @@ Every figure is measured in this run. Prints ``BENCH <name> <value>`` lines:
   independent learning runs (Minibot, different seeds: 6 of 80 s quick, about 4 CPU s each;
   8 of 300 s full) as tasks of the evaluation engine, on its serial engine in this process
   and on its Dask engine (a ``LocalCluster`` of 2 worker processes, 1 thread each; cluster
-  start-up and the workers' imports excluded, both warmed the same way)
+  start-up and the workers' imports excluded, both warmed the same way), in rounds of two
+  runs with the engines taking turns, so the machine's drift falls on both alike
 * ``qlearning_speedup_dask_2`` their ratio (target >= 1.7 on 2 free cores)
 * ``qlearning_engines_identical`` 1 when every run's Q-table (SHA-256) and learnt time agree
   between the engines (the benchmark fails otherwise)
