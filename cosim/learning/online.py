@@ -525,6 +525,12 @@ def powell_online(
 ) -> OnlineResult:
     """Maximise the robot's speed over its space with Powell's method, online.
 
+    :func:`cosim.learning.powell.powell_minimize` on the [0, 1]-scaled parameters: scipy's
+    bounded Powell, except that a line search keeps the current point unless it measured a
+    faster one (scipy's may step to a slower point of the segment, which on the noisy
+    speed landscape ended four of six quadruped runs on slow gaits) and that the line
+    tolerance is in scaled-parameter units for every direction.
+
     Parameters
     ----------
     robot : OnlineRobot
@@ -548,7 +554,7 @@ def powell_online(
         rest) or ``"exact"`` (simulate the logged evaluations again: the resumed run equals
         the uninterrupted one).
     """
-    from scipy.optimize import minimize
+    from .powell import powell_minimize
 
     space = robot.space
     x_start = space.check(start, "powell_online start") if hasattr(space, "check") else start
@@ -572,13 +578,13 @@ def powell_online(
         return -speed
 
     z0 = space.unscale(np.asarray(x_start, dtype=float))
-    res = minimize(
+    res = powell_minimize(
         objective,
         z0,
-        method="Powell",
-        bounds=[(0.0, 1.0)] * len(z0),
+        xtol=tol_brent,
+        ftol=tol_powell,
+        maxfev=max_evaluations,
         callback=lambda *_: iterations.append(len(rec.entries)),
-        options={"xtol": tol_brent, "ftol": tol_powell, "maxfev": max_evaluations},
     )
     out = _result(rec.entries, bool(res.success), names)
     out.final = space.scale(res.x)
