@@ -24,8 +24,9 @@ Prints ``BENCH <name> <value>`` lines (real-time factors in CPU time: the machin
 * ``hoap3_eval_speedup_dask_2``     :class:`cosim.learning.hoap3_task.Hoap3Task` on
   ``n`` equal candidates (the fitted gait): serial engine wall time / 2-worker Dask
   ``LocalCluster`` wall time, same run, workers warmed first, in rounds of four with the
-  engines taking turns (target >= 1.7; meaningful on two free cores); ``..._cpu`` the serial CPU time over the busier worker's CPU time (what two
-  free cores would give; for a loaded machine); ``hoap3_eval_per_s_dask_2`` the evaluations
+  engines taking turns (target >= 1.7; meaningful on two free cores); ``..._cpu`` the
+  serial CPU time over the busier worker's CPU time (what two free cores would give; for a
+  loaded machine); ``hoap3_eval_per_s_dask_2`` the evaluations
   per wall second; the records of the two engines are checked equal
 * ``hoap3_eval_cpu_s``              CPU s of one serial evaluation (for the full evolution's
   budget)

@@ -138,7 +138,7 @@ def powell_minimize(
                 return PowellOutcome(z, fz, True, nfev)
             move = z - x1
             x1 = z.copy()
-            _, reach = _segment(z, move) if np.any(move) else (0.0, 0.0)
+            _, reach = _segment(z, move)
             fx2 = g(np.clip(z + min(reach, 1.0) * move, 0.0, 1.0))
             if fx > fx2:
                 t = 2.0 * (fx + fx2 - 2.0 * fz) * (fx - fz - big) ** 2 - big * (fx - fx2) ** 2

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -16,14 +17,19 @@ from cosim.learning.qlearning.errors import QLearningError
 __all__ = ["main", "reproduce_cli"]
 
 
-def _positive(text: str) -> float:
+def _positive_number(text: str, what: str = "a number") -> float:
     try:
         v = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not v > 0:
-        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be finite and > 0, got {text!r}")
     return v
+
+
+def _positive(text: str) -> float:
+    """A duration, s (finite, > 0)."""
+    return _positive_number(text, "a number of seconds")
 
 
 def _reproduce_args(ap: argparse.ArgumentParser) -> None:
@@ -34,10 +40,10 @@ def _reproduce_args(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     ap.add_argument("--budget", type=_positive, default=None, help="wall s per run and session")
     ap.add_argument("--period", type=_positive, default=None, help="learning period, s")
-    ap.add_argument("--velocity-scale", type=_positive, default=None, metavar="S",
+    ap.add_argument("--velocity-scale", type=_positive_number, default=None, metavar="S",
                     help="reward exp(S * v_f), v_f in m/s (default 1: the thesis's reward in "
                          "m/s; 100 rewards cm/s); the output folder must match the scale")
-    ap.add_argument("--q0", type=_positive, default=None, metavar="Q",
+    ap.add_argument("--q0", type=_positive_number, default=None, metavar="Q",
                     help="initial Q value (default 20, optimistic; 10 = 1/(1-gamma) is the "
                          "value of standing still); the output folder must match")
     add_engine_arguments(ap, default="dask")

@@ -447,7 +447,7 @@ def _robust_limits(episodes: np.ndarray, greedy: np.ndarray) -> tuple[float, flo
     e = episodes[np.isfinite(episodes)]
     if e.size:
         parts.append(np.percentile(e, [1.0, 99.0]))
-    v = np.concatenate(parts) if parts else np.empty(0)
+    v = np.concatenate(parts)
     if not v.size:
         return None
     lo, hi = float(v.min()), float(v.max())

@@ -38,9 +38,10 @@ def test_reward_scale_and_q0_reach_the_learner(tmp_path, load_example):
     with pytest.raises(SystemExit) as e:  # a non-positive scale is refused before any work
         ex.reproduce_cli(ex.run, "x", ["--out", str(tmp_path / "bad"), "--velocity-scale", "0"])
     assert e.value.code == 2 and not (tmp_path / "bad").exists()
-    with pytest.raises(SystemExit) as e:
-        ex.reproduce_cli(ex.run, "x", ["--out", str(tmp_path / "bad"), "--q0", "-1"])
-    assert e.value.code == 2 and not (tmp_path / "bad").exists()
+    for bad in (["--q0", "-1"], ["--q0", "inf"], ["--velocity-scale", "nan"]):
+        with pytest.raises(SystemExit) as e:
+            ex.reproduce_cli(ex.run, "x", ["--out", str(tmp_path / "bad"), *bad])
+        assert e.value.code == 2 and not (tmp_path / "bad").exists()
 
 
 @pytest.mark.slow
