@@ -14,9 +14,11 @@ evolved gait faster (about 0.1 against 0.05 m/s).
 
 Writes ``evolution_history.csv`` / ``evolution.png`` (best and mean fitness per generation,
 Fig. 4.15), ``comparison.csv`` (evolved vs fitted vs the thesis: forward speed, distance,
-falls), ``evolution.json`` (the summary, the best genome by gene name), ``best.gif`` (a rendered
-clip of the best gait) and ``evolution_checkpoint.json`` (written after every record; run
-again with the same ``--out`` to resume, on any engine: the result is the uninterrupted run's).
+falls), ``robustness.csv`` (both gaits walked from 10 perturbed starts, example 61's
+perturbation: falls, speed), ``evolution.json`` (the summary, the best genome by gene name),
+``best.gif`` (a rendered clip of the best gait) and ``evolution_checkpoint.json`` (written
+after every record; run again with the same ``--out`` to resume, on any engine: the result is
+the uninterrupted run's; a finished run only redoes the comparison, robustness and clip).
 
 Run: python examples/63_hoap3_evolution.py [--short] [--out DIR] [--engine dask --workers 2]
 short: population 6, 2 generations, 8 s evaluations (4 s crescendo + 4 s), ~1-2 min here.
@@ -31,6 +33,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from _common import cli, save_csv, save_evolution_history, save_json
 
 from cosim.learning.evaluation import SerialEngine, candidates_of
@@ -43,6 +46,7 @@ from multibody import (
     WalkPlan,
     build_humanoid,
     load_humanoid,
+    perturbed_runs,
     plan_walk,
 )
 
@@ -83,8 +87,25 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
     ]  # fmt: skip
     save_csv(out / "comparison.csv",
              ["gait", "forward_speed_m_s", "forward_m", "failure", "thesis_m_s"], rows)  # fmt: skip
-    # a rendered clip of the best gait
+    # robustness: both gaits from perturbed starts (example 61's perturbation)
     sim = build_humanoid(load_humanoid("hoap3"), task.spec.sim_settings())
+    n_runs = 2 if short else 10
+    robustness, table = {}, []
+    for label, genome in (("evolved", res.best_genome), ("fitted", fitted.vector)):
+        spec = task.spec
+        q_of_t = waveform_trajectory(genome, ramp=spec.ramp)
+        runs = perturbed_runs(sim, q_of_t, spec.duration, (spec.ramp, spec.duration), n_runs)
+        table += [(label, i, r.fell, r.fall_time, r.distance, r.speed) for i, r in enumerate(runs)]
+        ok = [r.speed for r in runs if not r.fell]
+        robustness[label] = {
+            "runs": n_runs,
+            "success_rate": len(ok) / n_runs,
+            "mean_speed_m_s": float(np.mean(ok)) if ok else 0.0,
+            "speed_sd_m_s": float(np.std(ok)) if ok else 0.0,
+        }
+    save_csv(out / "robustness.csv",
+             ["gait", "run", "fell", "fall_time_s", "forward_m", "speed_m_s"], table)  # fmt: skip
+    # a rendered clip of the best gait
     sim.reset()
     rec = Recording(sim)
     q_of_t = waveform_trajectory(res.best_genome, ramp=task.spec.ramp)
@@ -107,6 +128,7 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
         "best_genome": dict(zip(task.names, map(float, res.best_genome), strict=True)),
         "fitted_model_based_speed_m_s": fit_rec.metrics.get("speed_m_s", 0.0),
         "fitted_model_based_failure": fit_rec.failure,
+        "perturbed_starts": robustness,
         "thesis_m_s": {"evolved": THESIS_EVOLVED_M_S, "model_based": THESIS_MODEL_M_S},
         "history": history,
     }
