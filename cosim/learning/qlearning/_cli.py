@@ -32,6 +32,16 @@ def _positive(text: str) -> float:
     return _positive_number(text, "a number of seconds")
 
 
+def _reward_args(ap: argparse.ArgumentParser) -> None:
+    """``--velocity-scale`` and ``--q0`` (both commands that learn)."""
+    ap.add_argument("--velocity-scale", type=_positive_number, default=None, metavar="S",
+                    help="reward exp(S * v_f), v_f in m/s (default 1: the thesis's reward in "
+                         "m/s; 100 rewards cm/s); the output folder must match the scale")
+    ap.add_argument("--q0", type=_positive_number, default=None, metavar="Q",
+                    help="initial Q value (default 20, optimistic; 10 = 1/(1-gamma) is the "
+                         "value of standing still); the output folder must match")
+
+
 def _reproduce_args(ap: argparse.ArgumentParser) -> None:
     from cosim.learning.evaluation import add_engine_arguments
 
@@ -40,12 +50,7 @@ def _reproduce_args(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     ap.add_argument("--budget", type=_positive, default=None, help="wall s per run and session")
     ap.add_argument("--period", type=_positive, default=None, help="learning period, s")
-    ap.add_argument("--velocity-scale", type=_positive_number, default=None, metavar="S",
-                    help="reward exp(S * v_f), v_f in m/s (default 1: the thesis's reward in "
-                         "m/s; 100 rewards cm/s); the output folder must match the scale")
-    ap.add_argument("--q0", type=_positive_number, default=None, metavar="Q",
-                    help="initial Q value (default 20, optimistic; 10 = 1/(1-gamma) is the "
-                         "value of standing still); the output folder must match")
+    _reward_args(ap)
     add_engine_arguments(ap, default="dask")
 
 
@@ -89,8 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     le.add_argument("--episode", type=_positive, default=None, help="episode duration, s")
     le.add_argument("--eval-every", type=int, default=None)
     le.add_argument("--eval-duration", type=_positive, default=None, help="greedy runs, s")
+    _reward_args(le)
     a = ap.parse_args(argv)
-    from cosim.learning.qlearning._learn import QLearningRun, thesis_settings
+    from cosim.learning.qlearning._learn import QLearningRun, thesis_settings, with_reward_options
     from cosim.learning.qlearning._task import LocomotionTask, TaskSettings
 
     try:
@@ -100,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{name}: {sp.n_states} states, {sp.n_actions} actions, "
                       f"{sp.n_pairs} state-action pairs")
             return 0
-        st = thesis_settings(a.configuration)
+        st = with_reward_options(thesis_settings(a.configuration), a.velocity_scale, a.q0)
         if a.period is not None:
             st = replace(st, learning_period=a.period)
         if a.episode is not None:

@@ -34,6 +34,7 @@ __all__ = [
     "evaluate_greedy",
     "plot_curves",
     "thesis_settings",
+    "with_reward_options",
 ]
 
 LEARNING_PERIODS = {
@@ -133,6 +134,21 @@ def thesis_settings(configuration: str, **overrides) -> LearningSettings:
     period = LEARNING_PERIODS.get(configuration, 100_000.0)
     base = LearningSettings(task=ts, q=qs, learning_period=period)
     return replace(base, **overrides)
+
+
+def with_reward_options(
+    settings: LearningSettings, velocity_scale: float | None = None, q0: float | None = None
+) -> LearningSettings:
+    """``settings`` with the reward's velocity scale and the initial Q value replaced.
+
+    ``None`` keeps the value (the thesis reconstruction: scale 1 for ``v_f`` in m/s, Q0 = 20).
+    """
+    if velocity_scale is not None:
+        task = replace(settings.task, velocity_scale=float(velocity_scale))
+        settings = replace(settings, task=task)
+    if q0 is not None:
+        settings = replace(settings, q=replace(settings.q, q0=float(q0)))
+    return settings
 
 
 @dataclass

@@ -21,7 +21,12 @@ import numpy as np
 
 from cosim.learning.evaluation.records import TaskResult
 from cosim.learning.qlearning._analysis import oscillation_table, phase_differences
-from cosim.learning.qlearning._learn import LearningSettings, QLearningRun, thesis_settings
+from cosim.learning.qlearning._learn import (
+    LearningSettings,
+    QLearningRun,
+    thesis_settings,
+    with_reward_options,
+)
 from loco_io import write_bytes as atomic_write_bytes
 from loco_io import write_json as dump_json
 
@@ -274,10 +279,7 @@ def reproduce(
         st = replace(st, learning_period=float(learning_period))
     if not short:
         st = replace(st, eval_every=50)
-    if velocity_scale is not None:
-        st = replace(st, task=replace(st.task, velocity_scale=float(velocity_scale)))
-    if q0 is not None:
-        st = replace(st, q=replace(st.q, q0=float(q0)))
+    st = with_reward_options(st, velocity_scale, q0)
     from contextlib import nullcontext
 
     from cosim.learning.evaluation import Engine, make_engine

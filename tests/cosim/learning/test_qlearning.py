@@ -188,3 +188,15 @@ def test_cli_bad_arguments_exit_2(capsys, tmp_path):
     assert main(["learn", "no_such_robot", "--out", str(tmp_path / "x")]) == 2
     assert "no_such_robot" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+def test_learn_command_takes_the_reward_options(tmp_path):
+    import json
+
+    args = ["learn", "minibot", "--out", str(tmp_path), "--period", "2", "--episode", "1",
+            "--eval-every", "5", "--eval-duration", "1", "--q0", "10",
+            "--velocity-scale", "100"]  # fmt: skip
+    assert main(args) == 0
+    s = json.loads((tmp_path / "qlearning_summary.json").read_text())
+    assert s["settings"]["q"]["q0"] == 10.0
+    assert s["settings"]["task"]["velocity_scale"] == 100.0
