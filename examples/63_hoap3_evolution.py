@@ -15,10 +15,12 @@ evolved gait faster (about 0.1 against 0.05 m/s).
 Writes ``evolution_history.csv`` / ``evolution.png`` (best and mean fitness per generation,
 Fig. 4.15), ``comparison.csv`` (evolved vs fitted vs the thesis: forward speed, distance,
 falls), ``robustness.csv`` (both gaits walked from 10 perturbed starts, example 61's
-perturbation: falls, speed), ``evolution.json`` (the summary, the best genome by gene name),
-``best.gif`` (a rendered clip of the best gait) and ``evolution_checkpoint.json`` (written
-after every record; run again with the same ``--out`` to resume, on any engine: the result is
-the uninterrupted run's; a finished run only redoes the comparison, robustness and clip).
+perturbation: falls, speed), ``gait_character.csv`` (what kind of walk each is:
+:func:`multibody.gait_character`'s duty factors, steps, sole slip, clearance, turning),
+``evolution.json`` (the summary, the best genome by gene name), ``best.gif`` (a rendered
+clip of the best gait) and ``evolution_checkpoint.json`` (written after every record; run
+again with the same ``--out`` to resume, on any engine: the result is the uninterrupted run's;
+a finished run only redoes the comparison, robustness, character and clip).
 
 Run: python examples/63_hoap3_evolution.py [--short] [--out DIR] [--engine dask --workers 2]
 short: population 6, 2 generations, 8 s evaluations (4 s crescendo + 4 s), ~1-2 min here.
@@ -45,6 +47,7 @@ from multibody import (
     RenderSettings,
     WalkPlan,
     build_humanoid,
+    gait_character,
     load_humanoid,
     perturbed_runs,
     plan_walk,
@@ -90,11 +93,13 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
     # robustness: both gaits from perturbed starts (example 61's perturbation)
     sim = build_humanoid(load_humanoid("hoap3"), task.spec.sim_settings())
     n_runs = 2 if short else 10
-    robustness, table = {}, []
+    robustness, table, character = {}, [], {}
     for label, genome in (("evolved", res.best_genome), ("fitted", fitted.vector)):
         spec = task.spec
         q_of_t = waveform_trajectory(genome, ramp=spec.ramp)
-        runs = perturbed_runs(sim, q_of_t, spec.duration, (spec.ramp, spec.duration), n_runs)
+        window = (spec.ramp, spec.duration)
+        character[label] = gait_character(sim, q_of_t, spec.duration, window).as_dict()
+        runs = perturbed_runs(sim, q_of_t, spec.duration, window, n_runs)
         table += [(label, i, r.fell, r.fall_time, r.distance, r.speed) for i, r in enumerate(runs)]
         ok = [r.speed for r in runs if not r.fell]
         robustness[label] = {
@@ -105,6 +110,9 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
         }
     save_csv(out / "robustness.csv",
              ["gait", "run", "fell", "fall_time_s", "forward_m", "speed_m_s"], table)  # fmt: skip
+    ev, fi = character["evolved"], character["fitted"]
+    save_csv(out / "gait_character.csv", ["figure", "evolved", "fitted"],
+             [(k, ev[k], fi[k]) for k in fi])  # fmt: skip
     # a rendered clip of the best gait
     sim.reset()
     rec = Recording(sim)
@@ -129,6 +137,7 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
         "fitted_model_based_speed_m_s": fit_rec.metrics.get("speed_m_s", 0.0),
         "fitted_model_based_failure": fit_rec.failure,
         "perturbed_starts": robustness,
+        "gait_character": character,
         "thesis_m_s": {"evolved": THESIS_EVOLVED_M_S, "model_based": THESIS_MODEL_M_S},
         "history": history,
     }

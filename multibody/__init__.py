@@ -4,6 +4,7 @@ import multibody._exudyn  # noqa: F401  (first: Exudyn's fast build)
 from multibody._accuracy import StepChoice, fastest_accurate, largest_accurate_step, relative_error
 from multibody._contact import CONTACT_MODELS
 from multibody._feed import FEED_KINDS
+from multibody._gait_character import FootCharacter, GaitCharacter, gait_character
 from multibody._gaits import (
     GAITS,
     GaitResult,
@@ -71,6 +72,9 @@ from multibody.errors import MorphologyError, MultibodyError, SettingsError, Sim
 __all__ = [
     "HUMANOIDS",
     "LEG_ORDER",
+    "FootCharacter",
+    "GaitCharacter",
+    "gait_character",
     "LegGeometry",
     "PreviewSettings",
     "ReferenceGait",

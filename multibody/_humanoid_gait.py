@@ -352,10 +352,12 @@ def run_trajectory(
     q0: np.ndarray | None = None,
     base_velocity: np.ndarray | None = None,
     record: bool = True,
+    on_tick: Callable[[float, HumanoidSim], None] | None = None,
 ) -> WalkResult:
     """Reset ``sim`` (at ``q0``), feed ``q_of_t(t)`` every ``dt`` s for ``duration`` s.
 
     Stops at a fall. The speed is measured over ``window`` (default: the whole run).
+    ``on_tick(t, sim)`` is called after every completed interval (``t`` its end, s).
     """
     import time as _time
 
@@ -373,6 +375,8 @@ def run_trajectory(
             p_start = sim.trunk_pose()[1].copy()
         if sim.advance(dt):
             break
+        if on_tick is not None:
+            on_tick(t + dt, sim)
         if t + dt <= window[1] + 1e-9:
             p_end = sim.trunk_pose()[1].copy()
         if record:

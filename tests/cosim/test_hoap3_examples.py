@@ -40,12 +40,14 @@ def test_evolution_example_short(tmp_path, load_example):
     # the best genome re-evaluated on the same task gives its fitness back (forward distance)
     assert s["best_forward_speed_m_s"] * 4.0 == pytest.approx(s["best_fitness_m"], abs=1e-12)
     for f in ("evolution.png", "evolution_history.csv", "evolution.json", "best.gif",
-              "comparison.csv", "robustness.csv"):  # fmt: skip
+              "comparison.csv", "robustness.csv", "gait_character.csv"):  # fmt: skip
         assert (tmp_path / f).stat().st_size > 100
     for gait in ("evolved", "fitted"):  # both walked from 2 perturbed starts
         r = s["perturbed_starts"][gait]
         assert r["runs"] == 2 and 0.0 <= r["success_rate"] <= 1.0
     assert s["perturbed_starts"]["fitted"]["success_rate"] == 1.0  # the fit walks (example 62)
+    fit = s["gait_character"]["fitted"]
+    assert not fit["fell"] and fit["r_steps"] >= 1 and fit["l_steps"] >= 1
     again = load_example("63_hoap3_evolution.py").run(tmp_path, short=True)  # from the checkpoint
     assert again["best_fitness_m"] == s["best_fitness_m"]
     assert again["evaluations"] == s["evaluations"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -133,3 +135,27 @@ def test_feeds_reach_the_servos_clipped_to_the_range(model):
         sim.advance(0.005)
         np.testing.assert_allclose(sim.commanded_angles(), expect, atol=1e-12)
         assert np.all(sim.commanded_angles() <= hi)
+
+
+def test_gait_character_of_the_reference_walk_and_of_standing(model, gait):
+    from multibody import gait_character
+
+    sim = build_humanoid(model)
+    p = gait.plan
+    walk_end = p.walk_start + p.n_steps * p.step_time  # the last step brings the feet together
+    c = gait_character(sim, gait.at, walk_end, (p.walk_start, walk_end))
+    assert not c.walk.fell and c.flight == 0.0  # a walk: never both feet in the air
+    # 6 planned steps: 3 swings of ~2 cm per foot (each moves 2 step lengths), stance ~ 3/4 of
+    # the time; the rear foot also rocks on its edge in the weight transfer (extra touchdowns)
+    for f in c.feet.values():
+        assert f.steps == 3 and f.touchdowns >= f.steps
+        assert 0.5 < f.duty_factor < 0.9
+        assert 0.01 < f.clearance_m < 0.04  # m, the plan's 2 cm swing height
+        assert f.slip_ratio < 0.3  # the soles move in the air, not on the ground
+    assert 0.4 < c.step_frequency_hz < 2.5 and abs(c.heading_change_deg) < 5.0
+    # standing at zero targets: both feet loaded all along, nothing moves
+    still = gait_character(sim, lambda t: np.zeros(sim.n_joints), 2.0, (0.5, 2.0))
+    assert still.double_support == 1.0 and still.step_frequency_hz == 0.0
+    assert all(f.slip_m < 1e-3 and f.touchdowns == f.steps == 0 for f in still.feet.values())
+    assert set(c.as_dict()) >= {"r_slip_ratio", "l_duty_factor", "flight", "speed_m_s"}
+    json.dumps(c.as_dict())  # JSON-ready: plain Python numbers
