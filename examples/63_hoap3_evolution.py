@@ -17,10 +17,12 @@ Fig. 4.15), ``comparison.csv`` (evolved vs fitted vs the thesis: forward speed, 
 falls), ``robustness.csv`` (both gaits walked from 10 perturbed starts, example 61's
 perturbation: falls, speed), ``gait_character.csv`` (what kind of walk each is:
 :func:`multibody.gait_character`'s duty factors, steps, sole slip, clearance, turning),
+``friction_check.csv`` (both walked again with the sole friction's regularisation velocity
+lowered from the model's 3e-2 m/s to 1e-2 and 3e-3 m/s),
 ``evolution.json`` (the summary, the best genome by gene name), ``best.gif`` (a rendered
 clip of the best gait) and ``evolution_checkpoint.json`` (written after every record; run
 again with the same ``--out`` to resume, on any engine: the result is the uninterrupted run's;
-a finished run only redoes the comparison, robustness, character and clip).
+a finished run only redoes the comparison, the checks and the clip).
 
 Run: python examples/63_hoap3_evolution.py [--short] [--out DIR] [--engine dask --workers 2]
 short: population 6, 2 generations, 8 s evaluations (4 s crescendo + 4 s), ~1-2 min here.
@@ -33,6 +35,7 @@ backwards). Measured 2.8-4.4 s CPU per 14 s evaluation that does not fall at loa
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -54,6 +57,8 @@ from multibody import (
 )
 
 THESIS_EVOLVED_M_S, THESIS_MODEL_M_S = 0.1, 0.05  # thesis Sec. 4.3
+#: Friction regularisation velocities (m/s) of the friction check, below the model's 3e-2.
+FRICTION_CHECK = (1.0e-2, 3.0e-3)
 
 
 def settings_for(short: bool) -> EvolutionSettings:
@@ -63,6 +68,56 @@ def settings_for(short: bool) -> EvolutionSettings:
                                  max_seed_tries=60, seed=0)  # fmt: skip
     return EvolutionSettings(population=200, elites=4, generations=23, seed_threshold=0.0,
                              max_seed_tries=4000, seed=0)  # fmt: skip
+
+
+def walk_checks(out: Path, spec: Hoap3Spec, gaits: dict, n_runs: int) -> dict:
+    """What kind of walk each gait is, how robust, and how much it owes to the friction model.
+
+    Writes ``gait_character.csv``, ``robustness.csv`` (``n_runs`` perturbed starts each) and
+    ``friction_check.csv`` (the same walk with the sole friction's regularisation velocity
+    at the model's value and at :data:`FRICTION_CHECK`: a gait that needs the regularised
+    friction's creep loses ground or falls as it shrinks).
+    """
+    model = load_humanoid("hoap3")
+    window = (spec.ramp, spec.duration)
+    trajectories = {k: waveform_trajectory(g, ramp=spec.ramp) for k, g in gaits.items()}
+    sim = build_humanoid(model, spec.sim_settings())
+    robustness, table, character = {}, [], {}
+    for label, q_of_t in trajectories.items():
+        character[label] = gait_character(sim, q_of_t, spec.duration, window).as_dict()
+        runs = perturbed_runs(sim, q_of_t, spec.duration, window, n_runs)
+        table += [(label, i, r.fell, r.fall_time, r.distance, r.speed) for i, r in enumerate(runs)]
+        ok = [r.speed for r in runs if not r.fell]
+        robustness[label] = {
+            "runs": n_runs,
+            "success_rate": len(ok) / n_runs,
+            "mean_speed_m_s": float(np.mean(ok)) if ok else 0.0,
+            "speed_sd_m_s": float(np.std(ok)) if ok else 0.0,
+        }
+    save_csv(out / "robustness.csv",
+             ["gait", "run", "fell", "fall_time_s", "forward_m", "speed_m_s"], table)  # fmt: skip
+    labels = list(gaits)
+    save_csv(out / "gait_character.csv", ["figure", *labels],
+             [(k, *(character[g][k] for g in labels)) for k in character[labels[0]]])  # fmt: skip
+    friction = []
+    model_reg = model.contact.get("friction_regularization")
+    for reg in (model_reg, *FRICTION_CHECK):
+        if reg == model_reg:
+            found = character
+        else:
+            soft = replace(model, contact={**model.contact, "friction_regularization": reg})
+            sim_r = build_humanoid(soft, spec.sim_settings())
+            found = {k: gait_character(sim_r, q, spec.duration, window).as_dict()
+                     for k, q in trajectories.items()}  # fmt: skip
+        for label in labels:
+            c = found[label]
+            friction.append({"gait": label, "friction_regularization_m_s": reg, "fell": c["fell"],
+                             "forward_m": c["forward_m"],
+                             "slip_ratio": (c["r_slip_ratio"] + c["l_slip_ratio"]) / 2,
+                             "steps": c["r_steps"] + c["l_steps"]})  # fmt: skip
+    save_csv(out / "friction_check.csv", list(friction[0]), [list(r.values()) for r in friction])
+    return {"perturbed_starts": robustness, "gait_character": character,
+            "friction_check": friction}  # fmt: skip
 
 
 def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
@@ -90,30 +145,10 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
     ]  # fmt: skip
     save_csv(out / "comparison.csv",
              ["gait", "forward_speed_m_s", "forward_m", "failure", "thesis_m_s"], rows)  # fmt: skip
-    # robustness: both gaits from perturbed starts (example 61's perturbation)
-    sim = build_humanoid(load_humanoid("hoap3"), task.spec.sim_settings())
-    n_runs = 2 if short else 10
-    robustness, table, character = {}, [], {}
-    for label, genome in (("evolved", res.best_genome), ("fitted", fitted.vector)):
-        spec = task.spec
-        q_of_t = waveform_trajectory(genome, ramp=spec.ramp)
-        window = (spec.ramp, spec.duration)
-        character[label] = gait_character(sim, q_of_t, spec.duration, window).as_dict()
-        runs = perturbed_runs(sim, q_of_t, spec.duration, window, n_runs)
-        table += [(label, i, r.fell, r.fall_time, r.distance, r.speed) for i, r in enumerate(runs)]
-        ok = [r.speed for r in runs if not r.fell]
-        robustness[label] = {
-            "runs": n_runs,
-            "success_rate": len(ok) / n_runs,
-            "mean_speed_m_s": float(np.mean(ok)) if ok else 0.0,
-            "speed_sd_m_s": float(np.std(ok)) if ok else 0.0,
-        }
-    save_csv(out / "robustness.csv",
-             ["gait", "run", "fell", "fall_time_s", "forward_m", "speed_m_s"], table)  # fmt: skip
-    ev, fi = character["evolved"], character["fitted"]
-    save_csv(out / "gait_character.csv", ["figure", "evolved", "fitted"],
-             [(k, ev[k], fi[k]) for k in fi])  # fmt: skip
+    checks = walk_checks(out, task.spec, {"evolved": res.best_genome, "fitted": fitted.vector},
+                         n_runs=2 if short else 10)  # fmt: skip
     # a rendered clip of the best gait
+    sim = build_humanoid(load_humanoid("hoap3"), task.spec.sim_settings())
     sim.reset()
     rec = Recording(sim)
     q_of_t = waveform_trajectory(res.best_genome, ramp=task.spec.ramp)
@@ -136,8 +171,7 @@ def run(out_dir: str | Path, short: bool = False, engine=None) -> dict:
         "best_genome": dict(zip(task.names, map(float, res.best_genome), strict=True)),
         "fitted_model_based_speed_m_s": fit_rec.metrics.get("speed_m_s", 0.0),
         "fitted_model_based_failure": fit_rec.failure,
-        "perturbed_starts": robustness,
-        "gait_character": character,
+        **checks,
         "thesis_m_s": {"evolved": THESIS_EVOLVED_M_S, "model_based": THESIS_MODEL_M_S},
         "history": history,
     }

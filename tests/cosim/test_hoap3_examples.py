@@ -40,7 +40,8 @@ def test_evolution_example_short(tmp_path, load_example):
     # the best genome re-evaluated on the same task gives its fitness back (forward distance)
     assert s["best_forward_speed_m_s"] * 4.0 == pytest.approx(s["best_fitness_m"], abs=1e-12)
     for f in ("evolution.png", "evolution_history.csv", "evolution.json", "best.gif",
-              "comparison.csv", "robustness.csv", "gait_character.csv"):  # fmt: skip
+              "comparison.csv", "robustness.csv", "gait_character.csv",
+              "friction_check.csv"):  # fmt: skip
         assert (tmp_path / f).stat().st_size > 100
     for gait in ("evolved", "fitted"):  # both walked from 2 perturbed starts
         r = s["perturbed_starts"][gait]
@@ -48,6 +49,11 @@ def test_evolution_example_short(tmp_path, load_example):
     assert s["perturbed_starts"]["fitted"]["success_rate"] == 1.0  # the fit walks (example 62)
     fit = s["gait_character"]["fitted"]
     assert not fit["fell"] and fit["r_steps"] >= 1 and fit["l_steps"] >= 1
+    # both gaits at the model's friction regularisation (3e-2 m/s) and at 1e-2 and 3e-3 m/s
+    rows = s["friction_check"]
+    assert [(r["gait"], r["friction_regularization_m_s"]) for r in rows] == [
+        (g, v) for v in (3e-2, 1e-2, 3e-3) for g in ("evolved", "fitted")]
+    assert rows[1]["forward_m"] == pytest.approx(fit["forward_m"], abs=1e-12)  # same walk
     again = load_example("63_hoap3_evolution.py").run(tmp_path, short=True)  # from the checkpoint
     assert again["best_fitness_m"] == s["best_fitness_m"]
     assert again["evaluations"] == s["evaluations"]
