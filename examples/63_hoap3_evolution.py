@@ -28,9 +28,8 @@ Run: python examples/63_hoap3_evolution.py [--short] [--out DIR] [--engine dask 
 short: population 6, 2 generations, 8 s evaluations (4 s crescendo + 4 s), ~1-2 min here.
 full (SPEC): population 200, 23 generations, 14 s evaluations (4 s crescendo + 10 s): 4600
 evaluations plus the seeding's replacements (about half of the random candidates fall or walk
-backwards). Measured 2.8-4.4 s CPU per 14 s evaluation that does not fall at load average 10
-(falls end early, ~1 s): 3.5-5 CPU hours at that load, about half on two free workers
-(``--engine process --workers 2``). Not run for the docs.
+backwards). Run 2026-12-17 on two Dask workers: 5,153 evaluations (641 seeding tries), 2 h
+18 min wall, ~4 CPU h; the checks after it 3.5 min (docs/notes/hoap3-evolution.md).
 """
 
 from __future__ import annotations
