@@ -15,6 +15,7 @@ import numpy as np
 
 from multibody._humanoid_build import HumanoidSim
 from multibody._humanoid_gait import WalkResult, run_trajectory
+from multibody.errors import SettingsError
 
 __all__ = ["FootCharacter", "GaitCharacter", "gait_character"]
 
@@ -147,7 +148,7 @@ def gait_character(
     as loaded from ``LOAD_ON`` of the body weight on and until it drops under ``LOAD_OFF``
     (hysteresis, no chatter at touchdown). After a fall the figures cover the time up to it.
     """
-    weight = sim.model.mass * 9.81
+    weight = sim.model.mass * abs(sim.settings.gravity)  # N, the simulation's own gravity
     side_of = np.array([0 if b == "r_foot" else 1 for b in sim.contact_body])
     ticks: list[tuple] = []
 
@@ -162,7 +163,7 @@ def gait_character(
                           on_tick=observe)  # fmt: skip
     n = len(ticks)
     if n < 2:
-        raise ValueError(f"gait_character: the window {window} s holds fewer than two ticks")
+        raise SettingsError(f"gait_character: the window {window} s holds fewer than two ticks")
     loaded = np.zeros((n, 2), dtype=bool)
     state = [True, True]
     for i, (load, *_) in enumerate(ticks):

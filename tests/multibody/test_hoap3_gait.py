@@ -159,3 +159,5 @@ def test_gait_character_of_the_reference_walk_and_of_standing(model, gait):
     assert all(f.slip_m < 1e-3 and f.touchdowns == f.steps == 0 for f in still.feet.values())
     assert set(c.as_dict()) >= {"r_slip_ratio", "l_duty_factor", "flight", "speed_m_s"}
     json.dumps(c.as_dict())  # JSON-ready: plain Python numbers
+    with pytest.raises(SettingsError, match="fewer than two ticks"):
+        gait_character(sim, lambda t: np.zeros(sim.n_joints), 0.5, (0.2, 0.205))
