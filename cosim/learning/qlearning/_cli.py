@@ -82,7 +82,9 @@ def reproduce_cli(run, description: str, argv: list[str] | None = None) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m cosim.learning.qlearning``."""
-    ap = argparse.ArgumentParser(prog="python -m cosim.learning.qlearning")
+    import loco_io
+
+    ap = loco_io.ArgumentParser(prog="python -m cosim.learning.qlearning")
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("counts", help="print state/action/pair counts")
     c.add_argument("configurations", nargs="+")
