@@ -41,6 +41,7 @@ import numpy as np
 import loco_io
 
 from ..errors import CosimError, EvolutionError
+from ._thesis_report import markdown_report
 from ._thesis_tables import (
     THESIS,
     CellVerdict,
@@ -71,6 +72,7 @@ __all__ = [
     "lizard_axis_deg",
     "lizard_gait",
     "main",
+    "markdown_report",
     "ordering",
     "parameter_table",
     "phase_pairs",
@@ -912,7 +914,8 @@ def run_study(
 
     Resumable: evolutions continue from their checkpoints, finished trials are read from
     their caches (``out_dir/checkpoints``, ``out_dir/trials``). Returns the JSON summary
-    (also written to ``out_dir/<study>_tables.json``).
+    (also written to ``out_dir/<study>_tables.json``, and as a Markdown page to
+    ``out_dir/<study>_tables.md``).
     """
     configs = _check_configs(study, configs)
     out = Path(out_dir)
@@ -924,6 +927,7 @@ def run_study(
     summary = _BUILDERS[study](run)
     summary["wall_time_s"] = time.perf_counter() - t0
     _json(out / f"{study}_tables.json", summary)
+    loco_io.write_text(out / f"{study}_tables.md", markdown_report(summary))
     return summary
 
 

@@ -300,6 +300,33 @@ def test_a_study_without_entries_on_the_configs_is_refused(tmp_path, capsys):
     assert not out.exists()
 
 
+def _check_markdown(folder, study):
+    """``<study>_tables.md`` is the JSON summary's page: well-formed tables, our numbers."""
+    page = (folder / f"{study}_tables.md").read_text()
+    summary = json.loads((folder / f"{study}_tables.json").read_text())
+    assert page == thesis.markdown_report(summary)
+    lines = page.splitlines()
+    for i, line in enumerate(lines):  # every table row has its header's column count
+        if line.startswith("|---"):
+            width = lines[i - 1].count("|")
+            j = i + 1
+            while j < len(lines) and lines[j].startswith("|"):
+                assert lines[j].count("|") == width, (study, lines[j])
+                j += 1
+    speeds = {
+        "sine": summary.get("table_3_11"),
+        "fourier": summary.get("speeds"),
+        "invsin": summary.get("table_3_28"),
+    }.get(study)
+    for key, row in (speeds or {}).items():
+        assert f"| {key} |" in page
+        assert f"{row['mean_cm_s']:.2f} ± {row['sd_cm_s']:.2f}" in page
+    if study == "neural":
+        so = summary["table_3_26"]["stable_off_diagonal"]
+        assert f"ours {so[0]} of {so[1]}, the thesis's 15 of 20" in page
+        assert "N/A" in page and "/ 3.12 ± 0.04" in page  # the thesis's Minibot cell
+
+
 def test_all_studies_in_one_command(tmp_path):
     argv = ["--short", "--out", str(tmp_path), "--engine", "serial", "--configs", "minibot"]
     assert thesis.main("all", argv) == 0
@@ -310,6 +337,7 @@ def test_all_studies_in_one_command(tmp_path):
         ("invsin", "table_3_28.csv"),
     ):
         assert (tmp_path / study / table).stat().st_size > 50, study
+        _check_markdown(tmp_path / study, study)
     s = json.loads((tmp_path / "fourier" / "fourier_tables.json").read_text())
     assert list(s["speeds"]) == ["ffc_minibot", "tfc_minibot"]  # the Minibot's entries only
     assert {k: len(v["params"]) for k, v in s["best"].items()} == {
