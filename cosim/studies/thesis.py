@@ -684,7 +684,7 @@ def _trajectory_figure(path: Path, run: _Run, entries: Sequence[Entry], duration
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(entries), 1, figsize=(7, 2.2 * len(entries)), squeeze=False)
+    fig, axes = plt.subplots(len(entries), 1, figsize=(8, 2.2 * len(entries)), squeeze=False)
     for ax, e in zip(axes[:, 0], entries, strict=True):
         t, u, modules = reference_trajectories(
             e.controller, e.morphology, run.best[e.key]["params"], duration
@@ -692,7 +692,7 @@ def _trajectory_figure(path: Path, run: _Run, entries: Sequence[Entry], duration
         for k, m in enumerate(modules):
             ax.plot(t, np.degrees(u[:, k]), label=m)
         ax.set(ylabel="set-point (deg)", title=f"{e.key} (thesis Table {e.table})")
-        ax.legend(fontsize=7, ncol=3, frameon=False, loc="upper right")
+        ax.legend(fontsize=7, frameon=False, loc="center left", bbox_to_anchor=(1.01, 0.5))
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
