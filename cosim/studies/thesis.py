@@ -483,6 +483,31 @@ def _speed_figure(
     plt.close(fig)
 
 
+def _history_figure(path: Path, run: _Run) -> None:
+    """Best and mean speed per generation of every evolution of a study (is it converged?)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    scale = 100.0 / run.settings.duration  # m per evaluation -> cm/s
+    for e in run.entries():
+        h = run.best[e.key]["history"]
+        g = [x["generation"] for x in h]
+        axes[0].plot(g, [scale * x["best_fitness"] for x in h], marker="o", ms=3, label=e.key)
+        axes[1].plot(g, [scale * x["mean_fitness"] for x in h], marker="o", ms=3, label=e.key)
+    for ax, what in zip(axes, ("best", "population mean"), strict=True):
+        ax.set(xlabel="generation", ylabel="speed (cm/s)", title=f"{what} per generation")
+        ax.set_ylim(bottom=0)
+    axes[1].legend(fontsize=8, frameon=False, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.suptitle(f"{run.study}: the evolutions ({run.settings.duration:g} s evaluations)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    loco_io.save_figure(fig, path, dpi=110, format="png")
+    plt.close(fig)
+
+
 def _write_parameter_tables(out: Path, stem: str, best: dict[str, dict], entries) -> dict:
     tables = {}
     rows = []
@@ -924,6 +949,7 @@ def run_study(
     run = _Run(study, out, settings, engine, configs, progress, log)
     t0 = time.perf_counter()
     run.evolve_all()
+    _history_figure(out / f"{study}_evolution.png", run)
     summary = _BUILDERS[study](run)
     summary["wall_time_s"] = time.perf_counter() - t0
     _json(out / f"{study}_tables.json", summary)

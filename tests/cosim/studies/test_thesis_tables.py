@@ -338,6 +338,7 @@ def test_all_studies_in_one_command(tmp_path):
     ):
         assert (tmp_path / study / table).stat().st_size > 50, study
         _check_markdown(tmp_path / study, study)
+        assert (tmp_path / study / f"{study}_evolution.png").stat().st_size > 5000, study
     s = json.loads((tmp_path / "fourier" / "fourier_tables.json").read_text())
     assert list(s["speeds"]) == ["ffc_minibot", "tfc_minibot"]  # the Minibot's entries only
     assert {k: len(v["params"]) for k, v in s["best"].items()} == {
