@@ -125,11 +125,17 @@ def _phase_tables(tables: dict) -> list[str]:
     return out
 
 
+def _speed_page(s: dict, title: str, table: str) -> list[str]:
+    """Header, the speed table of thesis Table ``table`` and the orderings (sine, invsin)."""
+    key = "table_" + table.replace(".", "_")
+    lines = _header(s, title)
+    lines += [f"## Table {table}: speed of the best over the trials", ""]
+    lines += _speed_section(s[key], s["best"], "thesis (cm/s)")
+    return lines + _ordering(s.get("ordering"))
+
+
 def _sine(s: dict) -> list[str]:
-    lines = _header(s, "Sinusoidal controller: thesis Tables 3.3-3.11, ours")
-    lines += ["## Table 3.11: speed of the best over the trials", ""]
-    lines += _speed_section(s["table_3_11"], s["best"], "thesis (cm/s)")
-    lines += _ordering(s.get("ordering"))
+    lines = _speed_page(s, "Sinusoidal controller: thesis Tables 3.3-3.11, ours", "3.11")
     gaits = s.get("lizard_gaits", {})
     if gaits:
         lines += [
@@ -239,10 +245,7 @@ def _neural(s: dict) -> list[str]:
 
 
 def _invsin(s: dict) -> list[str]:
-    lines = _header(s, "Inverse sinusoid: thesis Tables 3.27-3.28, ours")
-    lines += ["## Table 3.28: speed of the best over the trials", ""]
-    lines += _speed_section(s["table_3_28"], s["best"], "thesis (cm/s)")
-    lines += _ordering(s.get("ordering"))
+    lines = _speed_page(s, "Inverse sinusoid: thesis Tables 3.27-3.28, ours", "3.28")
     text = s.get("thesis_text_phases_deg", {})
     if text:
         lines += [
