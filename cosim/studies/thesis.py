@@ -440,6 +440,16 @@ def _speed_rows(speeds: dict[str, dict], thesis: dict | None) -> list[list]:
     return rows
 
 
+def _save_figure(fig, path: Path, dpi: int) -> None:
+    """Lay out, write atomically as PNG (making the folder) and close a study figure."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    loco_io.save_figure(fig, path, dpi=dpi, format="png")
+    plt.close(fig)
+
+
 def _speed_figure(
     path: Path,
     speeds: dict[str, dict],
@@ -477,10 +487,7 @@ def _speed_figure(
     ax.set_xticks(x, [(labels or {}).get(k, k) for k in keys], rotation=20, fontsize=8)
     ax.set(ylabel="speed (cm/s), mean +- SD", title=title)
     ax.legend(frameon=False)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    loco_io.save_figure(fig, path, dpi=120, format="png")
-    plt.close(fig)
+    _save_figure(fig, path, dpi=120)
 
 
 def _history_figure(path: Path, run: _Run) -> None:
@@ -502,10 +509,7 @@ def _history_figure(path: Path, run: _Run) -> None:
         ax.set_ylim(bottom=0)
     axes[1].legend(fontsize=8, frameon=False, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.suptitle(f"{run.study}: the evolutions ({run.settings.duration:g} s evaluations)")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    loco_io.save_figure(fig, path, dpi=110, format="png")
-    plt.close(fig)
+    _save_figure(fig, path, dpi=110)
 
 
 def _write_parameter_tables(out: Path, stem: str, best: dict[str, dict], entries) -> dict:
@@ -719,10 +723,7 @@ def _trajectory_figure(path: Path, run: _Run, entries: Sequence[Entry], duration
         ax.set(ylabel="set-point (deg)", title=f"{e.key} (thesis Table {e.table})")
         ax.legend(fontsize=7, frameon=False, loc="center left", bbox_to_anchor=(1.01, 0.5))
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    loco_io.save_figure(fig, path, dpi=110, format="png")
-    plt.close(fig)
+    _save_figure(fig, path, dpi=110)
 
 
 def _fourier(run: _Run) -> dict:
@@ -869,10 +870,7 @@ def _cross_figure(path: Path, verdicts, configs) -> None:
         ax.set_xticks(range(n), labels, rotation=30)
         ax.set_yticks(range(n), labels)
         ax.set(xlabel="controller evolved on", ylabel="robot", title=f"Table 3.26 ({which})")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    loco_io.save_figure(fig, path, dpi=120, format="png")
-    plt.close(fig)
+    _save_figure(fig, path, dpi=120)
 
 
 def _invsin(run: _Run) -> dict:
