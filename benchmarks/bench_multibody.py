@@ -3,17 +3,20 @@ settings and at the 0.2.0 defaults (same bodies, same gaits, same run), the same
 MuJoCo (peer reference, measured in this run, also at equal accuracy), and the crawl distance
 error of the defaults against a stiff small-step reference.
 
-Speeds are CPU time (``time.process_time``): simulated s per CPU s, one core, driven like a
-co-simulation master (set-points every 10 ms); each gait is run ``repeats`` times, the default
-and the 0.2.0 preset interleaved, best of each. Prints ``BENCH <name> <value>`` lines:
+Speeds are CPU time (``time.process_time``): simulated s per CPU s, one core, open-loop
+set-points every 10 ms (``run_gait``: at the defaults in blocks of 16 per solver call, the
+0.2.0 preset one per call); each gait is run ``repeats`` times, the presets interleaved, best
+of each. Prints ``BENCH <name> <value>`` lines:
 
 * ``minibot_rtf``, ``ybot_rtf``, ``lizard_rtf``  mean over the four validation gaits, defaults
+* ``<robot>_rtf_one_setpoint_per_call``  the defaults with one set-point per solver call, as a
+  co-simulation master drives them (``SimSettings.setpoint_block = 1``)
 * ``<robot>_speedup_vs_v0_2``          mean over the four gaits of rtf(default) / rtf(0.2.0)
 * ``mujoco_ybot_rtf``                  MuJoCo twin of the Y-bot at 1 ms (mean over the gaits)
 * ``ybot_rtf_ratio_to_mujoco``         ybot_rtf / mujoco_ybot_rtf
 * ``mujoco_ybot_rtf_equal_accuracy``   the twin at its largest step whose crawl (mean xy
   distance over the four gaits) is within 5 % of its own converged result (finest step)
-* ``ybot_rtf_ratio_to_mujoco_equal_accuracy``  Exudyn's fastest preset (default or 0.2.0) within
+* ``ybot_rtf_ratio_to_mujoco_equal_accuracy``  Exudyn's fastest preset (of the three) within
   5 % of its own stiff reference, against that MuJoCo figure
 * ``<robot>_distance_error_vs_reference_pct``  max over the gaits of |d - d_ref| / |d_ref|
   (xy crawl displacement; reference 0.5 ms, tolerance 1e-4, the same feed)
@@ -69,6 +72,8 @@ TARGET_RTF = {"minibot": 15.0, "ybot": 8.0, "lizard": 10.0}
 TARGET_SPEEDUP = {"minibot": 2.0, "ybot": 2.0, "lizard": 1.5}
 TARGET_RATIO_EQUAL_ACCURACY = 0.5
 TOLERANCE = 0.05
+#: the defaults with one set-point per solver call (a co-simulation master's way)
+ONE = "one_per_call"
 MUJOCO_STEPS = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
 
 
@@ -174,15 +179,17 @@ def bench_yamor(duration: float, repeats: int) -> None:
 def report_robot(name: str, runs: dict[str, list[Run]], ref: list[np.ndarray]) -> float:
     """Per-gait lines; returns the max distance error of the defaults (percent)."""
     errs = []
-    for g, new, old, b in zip(
-        validation_gaits(name), runs["default"], runs["v0_2"], ref, strict=True
+    for g, new, one, old, b in zip(
+        validation_gaits(name), runs["default"], runs[ONE], runs["v0_2"], ref, strict=True
     ):
         e = 100 * np.linalg.norm(new.displacement - b) / np.linalg.norm(b)
+        e1 = 100 * np.linalg.norm(one.displacement - b) / np.linalg.norm(b)
         errs.append(e)
         print(
-            f"# {name} {g.name}: default {_work(new)}; 0.2.0 {_work(old)}; "
-            f"{np.linalg.norm(new.displacement):.4f} m vs reference {np.linalg.norm(b):.4f} m, "
-            f"error {e:.1f} %",
+            f"# {name} {g.name}: default {_work(new)}; one set-point per call {_work(one)}; "
+            f"0.2.0 {_work(old)}; {np.linalg.norm(new.displacement):.4f} m (one per call "
+            f"{np.linalg.norm(one.displacement):.4f}) vs reference {np.linalg.norm(b):.4f} m, "
+            f"error {e:.1f} % (one per call {e1:.1f} %)",
             flush=True,
         )
     return max(errs)
@@ -276,7 +283,11 @@ def main() -> None:
     bench_yamor(dur, rep)
     if args.yamor:
         return
-    presets = {"default": SimSettings(), "v0_2": SimSettings.v0_2()}
+    presets = {
+        "default": SimSettings(),
+        ONE: SimSettings(setpoint_block=1),
+        "v0_2": SimSettings.v0_2(),
+    }
     runs, refs, means = {}, {}, {}
     for name in ROBOTS:
         runs[name] = interleaved(name, presets, dur, rep)
@@ -286,7 +297,13 @@ def main() -> None:
         old = [r.rtf for r in runs[name]["v0_2"]]
         means[name] = float(np.mean(new))
         speedup = float(np.mean(np.array(new) / np.array(old)))
+        one = [r.rtf for r in runs[name][ONE]]
         print(f"BENCH {name}_rtf {means[name]:.2f}")
+        print(f"BENCH {name}_rtf_one_setpoint_per_call {np.mean(one):.2f}")
+        print(
+            f"# {name} blocks of {SimSettings().setpoint_block} against one set-point per call: "
+            f"{np.mean(np.array(new) / np.array(one)):.2f}x (mean of the per-gait ratios)"
+        )
         print(f"BENCH {name}_speedup_vs_v0_2 {speedup:.2f}")
         print(f"BENCH {name}_distance_error_vs_reference_pct {err:.2f}", flush=True)
         keys = ("steps", "newton_iterations", "jacobians")
@@ -298,8 +315,8 @@ def main() -> None:
             "per simulated second (mean over the gaits, 0.2.0 -> default): steps "
             f"{then[0]:.0f} -> {now[0]:.0f}, Newton iterations {then[1]:.0f} -> {now[1]:.0f}, "
             f"Jacobians {then[2]:.0f} -> {now[2]:.0f}; the feed and max_iterations remove "
-            "Jacobians and rejected steps, the residual evaluations (one per Newton iteration, "
-            "all contacts) remain"
+            "Jacobians and rejected steps, the set-point blocks per-call overhead; the residual "
+            "evaluations (one per Newton iteration, all contacts) remain"
         )
         shortfall(f"{name}_speedup_vs_v0_2", speedup, TARGET_SPEEDUP[name], why)
         shortfall(f"{name}_rtf (target on one quiet core)", means[name], TARGET_RTF[name], why)
@@ -327,7 +344,7 @@ def main() -> None:
     def mean_crawl(disps: list[np.ndarray]) -> list[float]:
         return [float(np.mean([np.linalg.norm(d) for d in disps]))]
 
-    own_ref = {"default": refs["ybot"], "v0_2": ref_zoh}
+    own_ref = {"default": refs["ybot"], ONE: refs["ybot"], "v0_2": ref_zoh}
     cands = {
         k: (
             float(np.mean([r.rtf for r in runs["ybot"][k]])),

@@ -152,7 +152,12 @@ def build_system(morph: Morphology, settings: SimSettings) -> BuiltSystem:
 
     springs, servos, symbolic = [], [], []
     specs = [morph.part(m).part_type.servo for m in morph.module_names]
-    feed = SetpointFeed(settings.feed_settings, [s.q_min for s in specs], [s.q_max for s in specs])
+    feed = SetpointFeed(
+        settings.feed_settings,
+        [s.q_min for s in specs],
+        [s.q_max for s in specs],
+        settings.setpoint_block,
+    )
     for i, m in enumerate(morph.module_names):
         pt = morph.part(m).part_type
         ta = poses[(m, "a")]

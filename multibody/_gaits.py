@@ -90,6 +90,10 @@ def run_gait(
 ) -> GaitResult:
     """Reset ``sim`` and drive it open-loop like a co-simulation master would.
 
+    One set-point every ``macro_step``; they reach the solver in blocks of
+    :attr:`RobotSim.setpoint_block` (``SimSettings.setpoint_block``, one solver call per
+    block, the same commanded angles as one call per set-point).
+
     Parameters
     ----------
     sim : RobotSim
@@ -115,10 +119,15 @@ def run_gait(
     sim.reset()
     p0 = sim.read_sensors().marker_position
     n = int(round(duration / macro_step))
+    block = sim.setpoint_block
     t0 = time.perf_counter()
-    for k in range(n):
-        sim.set_targets(gait.targets(k * macro_step, ramp))
-        sim.advance(macro_step)
+    for k0 in range(0, n, block):
+        ks = range(k0, min(n, k0 + block))
+        if block == 1:
+            sim.set_targets(gait.targets(k0 * macro_step, ramp))
+            sim.advance(macro_step)
+        else:
+            sim.advance_setpoints([gait.targets(k * macro_step, ramp) for k in ks], macro_step)
     wall = time.perf_counter() - t0
     s = sim.read_sensors()
     d = s.marker_position - p0

@@ -98,6 +98,13 @@ class SimSettings:
         ``FEED_KINDS`` (``"interpolate"``, the default: ramped over one set-point period;
         ``"zero_hold"``, version 0.2; ``"extrapolate"``; ``"filter"``) with default
         parameters, or settings.
+    setpoint_block : int
+        Most set-points one :meth:`RobotSim.advance_setpoints` call may carry (the feed holds
+        them ahead, segment by segment, so that one solver call covers them); 1: set-points
+        one at a time only. Open-loop runs (:func:`run_gait`) use blocks of this size: the
+        same commanded angles as one set-point per call, 1.1-1.35x faster on the Y1 robots
+        (``docs/notes/multibody-feed.md``). The contact gate is off during a block longer
+        than its 20 ms horizon, so the YaMoR settings (:meth:`online`) keep 1.
     """
 
     cof: float = 0.8
@@ -108,8 +115,14 @@ class SimSettings:
     max_angular_speed: float = 500.0
     fixed_parts: tuple[str, ...] = ()
     feed: str | FeedSettings = DEFAULT_FEED
+    setpoint_block: int = 16
 
     def __post_init__(self) -> None:
+        b = self.setpoint_block
+        if not (isinstance(b, int) and not isinstance(b, bool) and 1 <= b <= 256):
+            raise SettingsError(
+                f"SimSettings.setpoint_block must be an integer from 1 to 256, got {b!r}"
+            )
         if isinstance(self.feed, str) and self.feed not in FEED_KINDS:
             raise SettingsError(
                 f"SimSettings.feed: unknown feed {self.feed!r}; use one of {FEED_KINDS} "
@@ -164,12 +177,16 @@ class SimSettings:
 
     @classmethod
     def v0_2(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:
-        """The defaults of version 0.2.0: zero-order-hold set-points, 25 Newton iterations.
+        """The defaults of version 0.2.0: zero hold, 25 Newton iterations, no set-point blocks.
 
         Kept as a named preset for comparisons (``benchmarks/bench_multibody.py``).
         """
         return cls(
-            cof=cof, contact=contact, solver=SolverSettings(max_iterations=25), feed="zero_hold"
+            cof=cof,
+            contact=contact,
+            solver=SolverSettings(max_iterations=25),
+            feed="zero_hold",
+            setpoint_block=1,
         )
 
     @classmethod
@@ -183,6 +200,8 @@ class SimSettings:
         YaMoR robot stay within 5 % of the stiff reference over 10 s
         (``tests/multibody/test_yamor.py``, ``docs/notes/multibody-yamor-speed.md``). Not
         validated for the Y1 robots, whose 11 g module halves made 3-5 ms steps slower.
+        One set-point per solver call (``setpoint_block = 1``): a block would switch off the
+        contact gate, worth more on these robots than the block.
 
         Parameters
         ----------
@@ -197,6 +216,7 @@ class SimSettings:
             solver=SolverSettings(step_size=step_size),
             max_speed=2.0,
             max_angular_speed=60.0,
+            setpoint_block=1,
         )
 
     def with_(self, **changes: object) -> SimSettings:

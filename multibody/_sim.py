@@ -7,6 +7,8 @@ its settings in ``_solver`` (Jacobian reuse in ``_jacobian``), retries of failed
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from multibody._build import BuiltSystem, build_system
@@ -215,6 +217,49 @@ class RobotSim:
         self._sys.feed.set(q, self.time)
         self._targets = q
 
+    @property
+    def setpoint_block(self) -> int:
+        """Most set-points one :meth:`advance_setpoints` call may carry."""
+        return self._sys.feed.capacity
+
+    def advance_setpoints(self, q_refs: np.ndarray, period: float) -> None:
+        """Set-points ``q_refs[k]`` at ``time + k * period`` and advance ``len(q_refs) * period``.
+
+        One solver call instead of ``len(q_refs)`` pairs of :meth:`set_targets` and
+        ``advance(period)``, with the same commanded angles (the feed holds the block ahead):
+        for open-loop set-points. Failed or diverged blocks are solved again as in
+        :meth:`advance`.
+
+        Parameters
+        ----------
+        q_refs : ndarray, shape (n, n_joints)
+            Set-points, rad, clipped to each servo's range; 1 <= n <= :attr:`setpoint_block`.
+        period : float
+            Time between set-points, s.
+
+        Raises
+        ------
+        SettingsError
+            A block of the wrong shape or size, non-finite set-points or ``period`` <= 0.
+        SimulationDiverged
+            As :meth:`advance`.
+        """
+        q = np.asarray(q_refs, dtype=float)
+        if q.ndim != 2 or q.shape[1] != self.n_joints or not 1 <= len(q) <= self.setpoint_block:
+            raise SettingsError(
+                f"advance_setpoints(q_refs): expected shape (n, {self.n_joints}) with 1 <= n <= "
+                f"{self.setpoint_block} (SimSettings.setpoint_block) for robot "
+                f"{self.morphology.name!r}, got {q.shape}"
+            )
+        if not (math.isfinite(period) and period > 0.0):
+            raise SettingsError(f"advance_setpoints(period): must be > 0 s, got {period}")
+        q = np.clip(np.array([self._check_q(row, "q_refs") for row in q]), self._q_lo, self._q_hi)
+        ticks = int(round(period * _TICKS_PER_S))
+        times = [(self._ticks + k * ticks) / _TICKS_PER_S for k in range(len(q))]
+        self._sys.feed.set_block(q, times)
+        self._targets = q[-1]
+        self._solve(len(q) * ticks, len(q) * period)
+
     def advance(self, dt: float) -> None:
         """Advance the simulation by ``dt`` seconds (continuing the same solver).
 
@@ -231,7 +276,10 @@ class RobotSim:
         """
         if not dt > 0.0:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
-        ticks = int(round(dt * _TICKS_PER_S))
+        self._solve(int(round(dt * _TICKS_PER_S)), dt)
+
+    def _solve(self, ticks: int, dt: float) -> None:
+        """Solve the next ``ticks`` ns (``dt`` s; contact gate, retries), move the clock."""
         t_end = (self._ticks + ticks) / _TICKS_PER_S
         if self._gate is not None:
             self._gate.update(dt)

@@ -48,31 +48,40 @@ def test_minibot_direction_follows_sign_of_phase_difference():
     assert fwd.upright and back.upright
 
 
-def _match_stiff_reference(name: str, settings: SimSettings, duration: float, tol: float):
-    """Every validation gait's xy crawl within ``tol`` of the stiff reference of the same feed."""
+def _match_stiff_reference(name: str, settings: SimSettings, duration: float, tol: float,
+                           *others: SimSettings):  # fmt: skip
+    """Every validation gait's xy crawl within ``tol`` of the stiff reference of the same feed.
+
+    ``others``: more settings of the same feed, checked against the same reference runs.
+    """
     morph = load_morphology(name)
-    fast = build_robot(morph, settings)
+    fast = [build_robot(morph, s) for s in (settings, *others)]
     ref = build_robot(morph, SimSettings.reference(feed=settings.feed))
     gaits = validation_gaits(name)
     assert len(gaits) >= 4
     for g in gaits:
-        a = run_gait(fast, g, duration)
         b = run_gait(ref, g, duration)
         assert b.distance > 0.003, f"{name} {g.name}: reference barely moves"
-        err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
-        assert err < tol, f"{name} {g.name} ({settings.feed}): {100 * err:.1f} % off the reference"
+        for sim in fast:
+            a = run_gait(sim, g, duration)
+            err = np.linalg.norm(a.displacement[:2] - b.displacement[:2]) / b.distance
+            label = f"{sim.settings.feed}, set-point block {sim.setpoint_block}"
+            assert err < tol, f"{name} {g.name} ({label}): {100 * err:.1f} % off the reference"
 
 
 @pytest.mark.parametrize("name", ["minibot", "ybot", "lizard"])
 def test_default_settings_match_stiff_reference(name):
     """Crawl distance at the default settings within 5 % of a 0.5 ms, tight-tolerance run.
 
-    5 s gaits (the first second is the amplitude ramp): at 3 s the Y-bot's reversed 1.05 wave
-    crawls 28 mm and was 5.4 % off (1.5 mm); at 5 s the worst gaits are 4.1 % (Y-bot), 3.9 %
-    (Lizard), 1.1 % (Minibot); at 10 s 3.4 % (Y-bot), 1.9 % (Minibot) and 5.3 % (Lizard wave,
-    the 0.2.0 defaults 5.2 %; ``docs/notes/multibody-feed.md``).
+    Both ways of feeding the set-points: blocks of 16 (``run_gait``'s default) and one per
+    solver call (a co-simulation master). 5 s gaits (the first second is the amplitude ramp):
+    at 3 s the Y-bot's reversed 1.05 wave crawls 28 mm and was 5.4 % off (1.5 mm); at 5 s the
+    worst gaits are 4.1 % (Y-bot), 3.9 % (Lizard), 1.1 % (Minibot) one per call; at 10 s
+    3.4 % (Y-bot), 1.9 % (Minibot) and 5.3 % (Lizard wave, the 0.2.0 defaults 5.2 %;
+    ``docs/notes/multibody-feed.md``).
     """
-    _match_stiff_reference(name, SimSettings(), 5.0, 0.05)
+    assert SimSettings().setpoint_block == 16
+    _match_stiff_reference(name, SimSettings(), 5.0, 0.05, SimSettings(setpoint_block=1))
 
 
 @pytest.mark.parametrize("feed", [f for f in FEED_KINDS if f != SimSettings().feed])

@@ -160,7 +160,7 @@ def test_jacobian_reuse_across_advance_calls_keeps_the_solution():
     for gait in validation_gaits("minibot"):
         runs = {}
         for reuse in (True, False):
-            s = SimSettings()
+            s = SimSettings(setpoint_block=1)  # one solver call per set-point interval
             sim = build_robot(morph, s.with_(solver=replace(s.solver, reuse_jacobian=reuse)))
             d = run_gait(sim, gait, 3.0).displacement[:2]
             runs[reuse] = (d, sim.solver_statistics())

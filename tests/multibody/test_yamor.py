@@ -29,7 +29,7 @@ def _coords(sim) -> np.ndarray:
 
 def test_gate_heights_are_the_contact_spheres_heights():
     """The gate's vectorised heights equal Exudyn's marker positions minus the radius."""
-    sim = build_robot(load_morphology("yamor_tripod"), SimSettings(contact=ALL))
+    sim = build_robot(load_morphology("yamor_tripod"), SimSettings(contact=ALL, setpoint_block=1))
     run_gait(sim, validation_gaits("yamor_tripod")[0], 1.5)
     mbs = sim._sys.mbs
     z = [
@@ -50,8 +50,8 @@ def test_gating_changes_nothing_but_the_cost(name):
     """Spheres above the margin switched off: the same run to the last bit, fewer contacts."""
     morph = load_morphology(name)
     gait = validation_gaits(name)[0]
-    gated = build_robot(morph, SimSettings(contact=ALL))
-    plain = build_robot(morph, SimSettings(contact=ALL_UNGATED))
+    gated = build_robot(morph, SimSettings(contact=ALL, setpoint_block=1))
+    plain = build_robot(morph, SimSettings(contact=ALL_UNGATED, setpoint_block=1))
     a = run_gait(gated, gait, 1.5)
     b = run_gait(plain, gait, 1.5)
     np.testing.assert_array_equal(_coords(gated), _coords(plain))
@@ -82,7 +82,7 @@ def test_a_dropped_robot_lands_on_gated_spheres():
 
 def test_long_intervals_keep_every_sphere_active():
     """An advance longer than ContactGate.MAX_INTERVAL has no motion to extrapolate from."""
-    sim = build_robot(load_morphology("yamor_snake"), SimSettings(contact=ALL))
+    sim = build_robot(load_morphology("yamor_snake"), SimSettings(contact=ALL, setpoint_block=1))
     sim.reset(height=0.02)
     sim.advance(0.5)
     st = sim.solver_statistics()
