@@ -55,6 +55,15 @@ class SolverSettings:
         still updated when the step size changes, an item requests it (contact state switch)
         or Newton contracts too slowly. +10-35 % speed; the validation gaits and the 100 s
         crawls pass with it.
+    recovery_steps : int
+        Accepted steps after a cut before the step may grow again (Exudyn's
+        ``adaptiveStepRecoverySteps``, its default 10), in calls of one set-point interval.
+    block_recovery_steps : int
+        The same inside a set-point block (:meth:`RobotSim.advance_setpoints`). A call of one
+        10 ms interval restarts at the maximum step after at most five 2 ms steps; in a
+        160 ms block a cut step would otherwise stay short for 10 steps. 4: the Y-bot 7 %
+        faster than 10 in blocks, Minibot and Lizard within noise, all within the 5 % band
+        (``docs/notes/multibody-feed.md``).
     """
 
     step_size: float = 2.0e-3
@@ -70,6 +79,8 @@ class SolverSettings:
     min_step: float = 1.0e-7
     dense: bool = True
     reuse_jacobian: bool = True
+    recovery_steps: int = 10
+    block_recovery_steps: int = 4
 
 
 @dataclass(frozen=True)
@@ -129,10 +140,10 @@ class SimSettings:
                 "or a FeedSettings"
             )
         self.feed_settings.check()
-        if not self.solver.max_iterations >= 1:
-            raise SettingsError(
-                f"SolverSettings.max_iterations must be >= 1, got {self.solver.max_iterations}"
-            )
+        for name in ("max_iterations", "recovery_steps", "block_recovery_steps"):
+            v = getattr(self.solver, name)
+            if not (isinstance(v, int) and not isinstance(v, bool) and v >= 1):
+                raise SettingsError(f"SolverSettings.{name} must be an integer >= 1, got {v!r}")
         if not (math.isfinite(self.cof) and self.cof >= 0.0):
             raise SettingsError(f"SimSettings.cof must be a finite number >= 0, got {self.cof}")
         if isinstance(self.contact, str) and self.contact not in CONTACT_MODELS:

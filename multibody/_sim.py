@@ -258,7 +258,11 @@ class RobotSim:
         times = [(self._ticks + k * ticks) / _TICKS_PER_S for k in range(len(q))]
         self._sys.feed.set_block(q, times)
         self._targets = q[-1]
-        self._solve(len(q) * ticks, len(q) * period)
+        self._integ.block = len(q) > 1
+        try:
+            self._solve(len(q) * ticks, len(q) * period)
+        finally:
+            self._integ.block = False
 
     def advance(self, dt: float) -> None:
         """Advance the simulation by ``dt`` seconds (continuing the same solver).

@@ -33,6 +33,7 @@ def simulation_settings(sv: SolverSettings) -> exu.SimulationSettings:
     ti.newton.maxModifiedNewtonIterations = sv.max_modified_iterations
     ti.newton.maxIterations = sv.max_iterations
     ti.adaptiveStep = sv.adaptive_step
+    ti.adaptiveStepRecoverySteps = sv.recovery_steps
     ti.minimumStepSize = sv.min_step
     ti.discontinuous.useRecommendedStepSize = sv.use_recommended_step
     if sv.dense:
@@ -64,6 +65,8 @@ class Integrator:
         self.steps = 0
         self.recoveries = 0
         self._counts_base: dict[str, int] = {}
+        #: the interval being solved is a set-point block (see ``SolverSettings``)
+        self.block = False
 
     def start(self, state: State) -> None:
         """Begin a run at time 0 from ``state`` with a new solver; counters restart at 0."""
@@ -113,6 +116,11 @@ class Integrator:
     def solve_to(self, t_end: float) -> bool:
         """Continue the solver to ``t_end`` (s); False if Exudyn failed."""
         self.solver.it.endTime = t_end
+        sv = self.sv
+        # read by Exudyn at every SolveSteps call (checked on 1.13.6)
+        self.sim.timeIntegration.adaptiveStepRecoverySteps = (
+            sv.block_recovery_steps if self.block else sv.recovery_steps
+        )
         if self.jacobian_reuse is not None:
             self.jacobian_reuse.interval_start = True
         ok = self.solver.SolveSteps(self.mbs, self.sim)

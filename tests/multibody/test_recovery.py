@@ -151,3 +151,44 @@ def test_reset_after_a_recovery_repeats_a_fresh_run():
     assert sim.solver_statistics()["recoveries"] == 1
     sim.reset()
     np.testing.assert_allclose(_drive(sim, 100), fresh, rtol=0, atol=1e-12)
+
+
+def _drive_blocks(sim, n_blocks=12, block=16, reinit_around=None):
+    """Like ``_drive`` with set-point blocks of ``block`` 10 ms intervals per solver call."""
+    p0 = sim.marker_pose()[1]
+    for i in range(n_blocks):
+        qs = [GAIT.targets(sim.time + 0.01 * k) for k in range(block)]
+        if i == reinit_around:
+            sim._integ.init(sim._integ.state(), sim.time, True, 1.0)
+        sim.advance_setpoints(qs, 0.01)
+        if i == reinit_around:
+            sim._integ.init(sim._integ.state(), sim.time, True, 1.0)
+    return (sim.marker_pose()[1] - p0)[:2]
+
+
+class _RecordingSolver(_FailingSolver):
+    """Also records the step-recovery setting each ``SolveSteps`` call was given."""
+
+    def SolveSteps(self, mbs, settings):  # noqa: N802 (Exudyn's name)
+        self.recovery_steps = [*getattr(self, "recovery_steps", []),
+                               settings.timeIntegration.adaptiveStepRecoverySteps]  # fmt: skip
+        return super().SolveSteps(mbs, settings)
+
+
+def test_a_failed_set_point_block_is_solved_again_as_a_block():
+    sim = build_robot(load_morphology("minibot"), SimSettings())
+    solver = _RecordingSolver(sim._integ.solver, fail_at={5})
+    sim._integ.solver = solver
+    d = _drive_blocks(sim)
+    assert sim.solver_statistics()["recoveries"] == 1 and solver.calls == 13
+    assert sim.time == pytest.approx(1.92, abs=1e-12)
+    mirror = _drive_blocks(build_robot(load_morphology("minibot"), SimSettings()), reinit_around=5)
+    np.testing.assert_allclose(d, mirror, rtol=0, atol=1e-12)
+    assert np.linalg.norm(d) > 0.005
+    # every call of a block, the retry included, uses the block's step recovery; a single
+    # set-point interval afterwards Exudyn's
+    sv = sim.settings.solver
+    assert solver.recovery_steps == [sv.block_recovery_steps] * 13
+    sim.set_targets(GAIT.targets(sim.time))
+    sim.advance(0.01)
+    assert solver.recovery_steps[-1] == sv.recovery_steps == 10

@@ -12,6 +12,7 @@ from multibody import (
     FeedSettings,
     SettingsError,
     SimSettings,
+    SolverSettings,
     build_robot,
     load_morphology,
     run_gait,
@@ -123,6 +124,9 @@ def test_bad_blocks_are_refused_before_any_work():
     for bad in (0, 257, 2.5, True):
         with pytest.raises(SettingsError, match="SimSettings.setpoint_block"):
             SimSettings(setpoint_block=bad)
+    for name in ("recovery_steps", "block_recovery_steps"):
+        with pytest.raises(SettingsError, match=f"SolverSettings.{name} must be an integer"):
+            SimSettings(solver=SolverSettings(**{name: 0}))
 
 
 def test_presets_that_keep_one_set_point_per_call():
