@@ -133,6 +133,7 @@ def yamor_before() -> SimSettings:
         contact=ContactSettings(corners="all", activation_margin=None),
         max_speed=2.0,
         max_angular_speed=60.0,
+        setpoint_block=1,  # one set-point per call, as OnlineRobot drives it
     )
 
 
