@@ -115,7 +115,9 @@ class SimSettings:
         one at a time only. Open-loop runs (:func:`run_gait`) use blocks of this size: the
         same commanded angles as one set-point per call, 1.1-1.35x faster on the Y1 robots
         (``docs/notes/multibody-feed.md``). The contact gate is off during a block longer
-        than its 20 ms horizon, so the YaMoR settings (:meth:`online`) keep 1.
+        than its 20 ms horizon: where most spheres are off the ground (``corners="all"``)
+        the gate is worth more (blocks 0.92x on the Y-bot, 0.84x on the Lizard), so use 1
+        there; the YaMoR settings (:meth:`online`) do.
     """
 
     cof: float = 0.8
