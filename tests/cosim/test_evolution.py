@@ -193,15 +193,18 @@ def test_sine_gait_genome_of_the_ybot_has_the_thesis_13_parameters_and_crawls():
 
 
 def test_gait_evaluator_through_the_master_equals_the_open_loop_gait():
-    """The master's evaluation of a genome is the plain open-loop crawl, to the last bit."""
+    """The master's evaluation of a genome is the plain open-loop crawl, to the last bit
+    (one set-point per solver call, as the master steps; run_gait's blocks differ in the
+    solver's step pattern only)."""
     from cosim import LinkSettings
     from cosim.learning import GaitEvaluator
-    from multibody import build_robot, load_morphology, run_gait
+    from multibody import SimSettings, build_robot, load_morphology, run_gait
 
     g = np.array([0.6, 0, 0, 0.6, 0, 0, 0.6, 0, 1.2, 0.6, 0, 2.4, 1.0])
     ev = GaitEvaluator("ybot", 2.0)
     first, again = ev(g), ev(g)  # every evaluation starts from a fresh robot
-    ref = run_gait(build_robot(load_morphology("ybot")), genome_to_sine_gait(g, 4), 2.0)
+    sim = build_robot(load_morphology("ybot"), SimSettings(setpoint_block=1))
+    ref = run_gait(sim, genome_to_sine_gait(g, 4), 2.0)
     assert first == again == ref.distance and ref.upright
     assert ev.log[0] == {"distance_m": first, "falls": 0, "upright": True, "fitness": first}
     delayed = GaitEvaluator("ybot", 2.0, link=LinkSettings(delay="50ms"))(g)

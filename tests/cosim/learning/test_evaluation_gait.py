@@ -49,7 +49,8 @@ def test_compiled_controller_matches_the_numpy_sine_gait(task):
     gait = SineGait(tuple(amp), tuple(ph), f, tuple(off))
     for k in range(SHORT.steps):  # the compiled set-points are the sine's to rounding
         np.testing.assert_allclose(inst.step(0.01), gait.targets(k * 0.01, ramp=0.0), atol=1e-12)
-    sim = build_robot(load_morphology("ybot"), SHORT.sim_settings())
+    # one set-point per solver call, as the task steps
+    sim = build_robot(load_morphology("ybot"), SHORT.sim_settings().with_(setpoint_block=1))
     ref = run_gait(sim, gait, SHORT.duration, ramp=0.0)
     # contact makes the crawl sensitive: a 1e-13 rad change of a phase moves the end by ~20 um
     np.testing.assert_allclose(rec.metrics["displacement_m"], ref.displacement, atol=2e-4)
