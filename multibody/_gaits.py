@@ -123,11 +123,7 @@ def run_gait(
     t0 = time.perf_counter()
     for k0 in range(0, n, block):
         ks = range(k0, min(n, k0 + block))
-        if block == 1:
-            sim.set_targets(gait.targets(k0 * macro_step, ramp))
-            sim.advance(macro_step)
-        else:
-            sim.advance_setpoints([gait.targets(k * macro_step, ramp) for k in ks], macro_step)
+        sim.advance_setpoints([gait.targets(k * macro_step, ramp) for k in ks], macro_step)
     wall = time.perf_counter() - t0
     s = sim.read_sensors()
     d = s.marker_position - p0
