@@ -64,6 +64,12 @@ class SolverSettings:
         160 ms block a cut step would otherwise stay short for 10 steps. 4: the Y-bot 7 %
         faster than 10 in blocks, Minibot and Lizard within noise, all within the 5 % band
         (``docs/notes/multibody-feed.md``).
+    block_relative_tolerance : float
+        Newton relative tolerance inside a set-point block. 3e-2: Y-bot ~8 %, Minibot ~15 %
+        faster than 1e-2 in blocks, Lizard within noise, every validation gait within 3.5 %
+        of the stiff reference at 5 s and 10 s. Calls of one set-point keep
+        ``relative_tolerance`` (there 2e-2 already moved the Y-bot's reversed wave 4.6 % off),
+        so every one-per-call result is unchanged (``docs/notes/multibody-feed.md``).
     """
 
     step_size: float = 2.0e-3
@@ -81,6 +87,7 @@ class SolverSettings:
     reuse_jacobian: bool = True
     recovery_steps: int = 10
     block_recovery_steps: int = 4
+    block_relative_tolerance: float = 3.0e-2
 
 
 @dataclass(frozen=True)
@@ -154,6 +161,10 @@ class SimSettings:
                 f"use one of {list(CONTACT_MODELS.names())} or a ContactSettings"
             )
         self.contact_settings.check()
+        for name in ("relative_tolerance", "block_relative_tolerance"):
+            v = getattr(self.solver, name)
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and 0.0 < v < 1.0):
+                raise SettingsError(f"SolverSettings.{name} must be a number in (0, 1), got {v!r}")
         if not self.solver.step_size > 0:
             raise SettingsError(
                 f"SolverSettings.step_size must be > 0, got {self.solver.step_size}"
@@ -184,7 +195,11 @@ class SimSettings:
         made Newton fail at contact/servo kinks; 0.25 ms agrees with 0.5 ms within ~1 %).
         """
         solver = SolverSettings(
-            step_size=5.0e-4, spectral_radius=0.9, relative_tolerance=1e-4, max_iterations=25
+            step_size=5.0e-4,
+            spectral_radius=0.9,
+            relative_tolerance=1e-4,
+            block_relative_tolerance=1e-4,
+            max_iterations=25,
         )
         return cls(cof=cof, contact=contact, solver=solver, feed=feed)
 

@@ -121,6 +121,11 @@ class Integrator:
         self.sim.timeIntegration.adaptiveStepRecoverySteps = (
             sv.block_recovery_steps if self.block else sv.recovery_steps
         )
+        # the solver's own copy of the Newton settings (InitializeSolver copies them there;
+        # Newton reads this copy at every step)
+        self.solver.newton.relativeTolerance = (
+            sv.block_relative_tolerance if self.block else sv.relative_tolerance
+        )
         if self.jacobian_reuse is not None:
             self.jacobian_reuse.interval_start = True
         ok = self.solver.SolveSteps(self.mbs, self.sim)

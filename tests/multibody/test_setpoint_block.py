@@ -127,6 +127,38 @@ def test_bad_blocks_are_refused_before_any_work():
     for name in ("recovery_steps", "block_recovery_steps"):
         with pytest.raises(SettingsError, match=f"SolverSettings.{name} must be an integer"):
             SimSettings(solver=SolverSettings(**{name: 0}))
+    for bad in (0.0, 1.0, -1e-2, float("nan"), "1e-2"):
+        with pytest.raises(SettingsError, match="SolverSettings.block_relative_tolerance"):
+            SimSettings(solver=SolverSettings(block_relative_tolerance=bad))
+
+
+def test_blocks_solve_at_their_own_newton_tolerance():
+    """Newton's tolerance is the block one in a block, the plain one in a call of one."""
+    sv = SolverSettings(relative_tolerance=1e-2, block_relative_tolerance=3e-2)
+    sim = build_robot(load_morphology("minibot"), SimSettings(solver=sv))
+    newton = sim._integ.solver.newton
+    g = validation_gaits("minibot")[0]
+    sim.advance_setpoints(np.array([g.targets(k * T) for k in range(8)]), T)
+    assert newton.relativeTolerance == pytest.approx(3e-2)
+    sim.advance_setpoints(np.array([g.targets(0.08)]), T)  # a block of one: a plain call
+    assert newton.relativeTolerance == pytest.approx(1e-2)
+    sim.set_targets(g.targets(0.09))
+    sim.advance(T)
+    assert newton.relativeTolerance == pytest.approx(1e-2)
+    ref = SimSettings.reference().solver
+    assert ref.block_relative_tolerance == ref.relative_tolerance
+
+
+def test_one_set_point_per_call_ignores_the_block_tolerance():
+    """Calls of one set-point run bit for bit the same whatever the block tolerance."""
+    morph = load_morphology("ybot")
+    g = validation_gaits("ybot")[1]
+    out = []
+    for tol in (3e-2, 1e-3):
+        sv = SolverSettings(block_relative_tolerance=tol)
+        sim = build_robot(morph, SimSettings(solver=sv, setpoint_block=1))
+        out.append(run_gait(sim, g, 0.5).displacement)
+    np.testing.assert_array_equal(out[0], out[1])
 
 
 def test_presets_that_keep_one_set_point_per_call():
