@@ -316,8 +316,9 @@ def main() -> None:
             "per simulated second (mean over the gaits, 0.2.0 -> default): steps "
             f"{then[0]:.0f} -> {now[0]:.0f}, Newton iterations {then[1]:.0f} -> {now[1]:.0f}, "
             f"Jacobians {then[2]:.0f} -> {now[2]:.0f}; the feed and max_iterations remove "
-            "Jacobians and rejected steps, the set-point blocks per-call overhead; the residual "
-            "evaluations (one per Newton iteration, all contacts) remain"
+            "Jacobians and rejected steps, the set-point blocks per-call overhead and, at their "
+            "Newton tolerance, some iterations; the residual evaluations (about two per step, "
+            "all contacts) and the numerically differentiated Jacobians remain"
         )
         shortfall(f"{name}_speedup_vs_v0_2", speedup, TARGET_SPEEDUP[name], why)
         shortfall(f"{name}_rtf (target on one quiet core)", means[name], TARGET_RTF[name], why)
