@@ -16,10 +16,11 @@ __all__ = ["CONTACT_PRESETS", "ContactSettings", "FeedSettings", "SimSettings", 
 class SolverSettings:
     """Generalized-alpha settings.
 
-    The defaults (2 ms, spectral radius 0.5, relative tolerance 1e-2) keep the crawl distance
-    within 10 % of :meth:`SimSettings.reference` on the validation gaits of Minibot, Y-bot and
-    Lizard at the lowest CPU time (``docs/multibody.md``); the numerical damping of the lower
-    spectral radius cuts the Newton iterations at contact and servo kinks by ~40 %.
+    The defaults (2 ms, spectral radius 0.5, relative tolerance 1e-2, 3e-2 in set-point blocks)
+    keep the crawl distance within 5 % of :meth:`SimSettings.reference` on the validation gaits
+    of Minibot, Y-bot and Lizard at the lowest CPU time measured (``docs/multibody.md``); the
+    numerical damping of the lower spectral radius cuts the Newton iterations at contact and
+    servo kinks by ~40 %.
 
     Parameters
     ----------
