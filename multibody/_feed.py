@@ -104,13 +104,15 @@ class SetpointFeed:
         self.capacity = capacity
         n = len(self.q_lo)
         # per servo and segment: a (value), b (slope, 1/s, or the filter's initial
-        # deviation), t0 (s), h (s); per segment j >= 1 its start time (s)
+        # deviation); per segment, shared by the servos: t0 (s), h (s) and, for j >= 1, its
+        # start time (s) for the segment choice (a Python call per variable written: fewer
+        # variables make a block's writes cheaper)
         self._vars = [
-            [
-                tuple(esym.Real(f"{k}{i}_{j}", 0.0) for k in ("a", "b", "t", "h"))
-                for j in range(capacity)
-            ]
+            [(esym.Real(f"a{i}_{j}", 0.0), esym.Real(f"b{i}_{j}", 0.0)) for j in range(capacity)]
             for i in range(n)
+        ]
+        self._times = [
+            (esym.Real(f"t_{j}", 0.0), esym.Real(f"h_{j}", 0.0)) for j in range(capacity)
         ]
         self._starts = [esym.Real(f"start{j}", _UNUSED) for j in range(capacity)]
         self._block = 1  # segments in use
@@ -130,7 +132,8 @@ class SetpointFeed:
     def _segments(self, i: int, t, lo: int, hi: int):
         """The segment of ``lo..hi-1`` whose start is the last one at or before ``t``."""
         if hi - lo == 1:
-            a, b, t0, h = self._vars[i][lo]
+            a, b = self._vars[i][lo]
+            t0, h = self._times[lo]
             if self.fs.kind == "filter":
                 return a + b * esym.exp(-(t - t0) * (1.0 / self.fs.time_constant))
             return a + b * esym.min(esym.max(t - t0, 0.0), h)
@@ -205,8 +208,9 @@ class SetpointFeed:
         self.a, self.b, self.t0, self.h = np.asarray(a, float).copy(), np.asarray(b, float), t0, h
         pairs = zip(self._vars, self.a.tolist(), self.b.tolist(), strict=True)
         for servo, ai, bi in pairs:
-            va, vb, vt, vh = servo[j]
+            va, vb = servo[j]
             va.SetValue(ai)
             vb.SetValue(bi)
-            vt.SetValue(t0)
-            vh.SetValue(h)
+        vt, vh = self._times[j]
+        vt.SetValue(t0)
+        vh.SetValue(h)

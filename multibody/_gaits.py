@@ -52,7 +52,16 @@ class SineGait:
 
     def targets(self, t: float, ramp: float = 1.0) -> np.ndarray:
         """Set-points at time ``t`` (s), amplitudes ramped in linearly over ``ramp`` s, rad."""
-        a = np.asarray(self.amplitude, float) * (min(1.0, t / ramp) if ramp > 0 else 1.0)
+        return self.targets_at(np.array([t]), ramp)[0]
+
+    def targets_at(self, times: np.ndarray, ramp: float = 1.0) -> np.ndarray:
+        """Set-points at each of ``times`` (s), shape (len(times), n_joints), rad.
+
+        Row ``k`` equals ``targets(times[k], ramp)`` (the same arithmetic, vectorised).
+        """
+        t = np.asarray(times, float)[:, None]
+        scale = np.minimum(1.0, t / ramp) if ramp > 0 else np.ones_like(t)
+        a = np.asarray(self.amplitude, float) * scale
         o = np.asarray(self.offset, float) if self.offset else 0.0
         return o + a * np.sin(2 * np.pi * self.frequency * t + np.asarray(self.phase, float))
 
@@ -123,7 +132,8 @@ def run_gait(
     t0 = time.perf_counter()
     for k0 in range(0, n, block):
         ks = range(k0, min(n, k0 + block))
-        sim.advance_setpoints([gait.targets(k * macro_step, ramp) for k in ks], macro_step)
+        times = np.array([k * macro_step for k in ks])
+        sim.advance_setpoints(gait.targets_at(times, ramp), macro_step)
     wall = time.perf_counter() - t0
     s = sim.read_sensors()
     d = s.marker_position - p0

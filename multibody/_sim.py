@@ -253,7 +253,10 @@ class RobotSim:
             )
         if not (math.isfinite(period) and period > 0.0):
             raise SettingsError(f"advance_setpoints(period): must be > 0 s, got {period}")
-        q = np.clip(np.array([self._check_q(row, "q_refs") for row in q]), self._q_lo, self._q_hi)
+        if not np.isfinite(q).all():
+            bad = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
+            raise SettingsError(f"q_refs must be finite, got row {bad}: {q[bad]}")
+        q = np.clip(q, self._q_lo, self._q_hi)
         ticks = int(round(period * _TICKS_PER_S))
         times = [(self._ticks + k * ticks) / _TICKS_PER_S for k in range(len(q))]
         self._sys.feed.set_block(q, times)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -12,6 +14,7 @@ from multibody import (
     FeedSettings,
     SettingsError,
     SimSettings,
+    SineGait,
     SolverSettings,
     build_robot,
     load_morphology,
@@ -166,3 +169,26 @@ def test_presets_that_keep_one_set_point_per_call():
     assert SimSettings.v0_2().setpoint_block == 1
     assert SimSettings.online().setpoint_block == 1
     assert SimSettings.reference().setpoint_block == 16
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    amp=st.lists(st.floats(-1.5, 1.5), min_size=1, max_size=6),
+    freq=st.floats(0.01, 5.0),
+    ramp=st.sampled_from([0.0, 0.3, 1.0, 2.5]),
+    t0=st.floats(0.0, 50.0),
+)
+def test_a_gaits_block_of_targets_equals_its_targets_one_by_one(amp, freq, ramp, t0):
+    """``targets_at`` (run_gait's blocks) row for row bit for bit ``targets`` (the loop's)."""
+    n = len(amp)
+    g = SineGait(tuple(amp), tuple(0.7 * k for k in range(n)), freq, tuple([0.1] * n))
+    times = t0 + T * np.arange(16)
+    block = g.targets_at(times, ramp)
+    assert block.shape == (16, n)
+    for k, t in enumerate(times):
+        np.testing.assert_array_equal(block[k], g.targets(float(t), ramp))
+        scale = min(1.0, t / ramp) if ramp > 0 else 1.0  # the formula, written out
+        want = [
+            0.1 + a * scale * math.sin(2 * math.pi * freq * t + 0.7 * i) for i, a in enumerate(amp)
+        ]
+        np.testing.assert_allclose(block[k], want, rtol=0, atol=1e-12)
