@@ -131,8 +131,7 @@ def run_gait(
     block = sim.setpoint_block
     t0 = time.perf_counter()
     for k0 in range(0, n, block):
-        ks = range(k0, min(n, k0 + block))
-        times = np.array([k * macro_step for k in ks])
+        times = np.arange(k0, min(n, k0 + block)) * macro_step
         sim.advance_setpoints(gait.targets_at(times, ramp), macro_step)
     wall = time.perf_counter() - t0
     s = sim.read_sensors()

@@ -253,9 +253,9 @@ class RobotSim:
             )
         if not (math.isfinite(period) and period > 0.0):
             raise SettingsError(f"advance_setpoints(period): must be > 0 s, got {period}")
-        if not np.isfinite(q).all():
+        if not np.isfinite(q).all():  # one check per block; the row's message as set_targets'
             bad = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
-            raise SettingsError(f"q_refs must be finite, got row {bad}: {q[bad]}")
+            self._check_q(q[bad], f"q_refs[{bad}]")
         q = np.clip(q, self._q_lo, self._q_hi)
         ticks = int(round(period * _TICKS_PER_S))
         times = [(self._ticks + k * ticks) / _TICKS_PER_S for k in range(len(q))]
