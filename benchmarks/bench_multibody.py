@@ -5,8 +5,9 @@ error of the defaults against a stiff small-step reference.
 
 Speeds are CPU time (``time.process_time``): simulated s per CPU s, one core, open-loop
 set-points every 10 ms (``run_gait``: at the defaults in blocks of 16 per solver call, the
-0.2.0 preset one per call); each gait is run ``repeats`` times, the presets interleaved, best
-of each. Prints ``BENCH <name> <value>`` lines:
+0.2.0 preset one per call); each gait is run ``repeats`` times (3, the repeats as the outer
+loop), the presets interleaved, best of each, every run on a system built just before it.
+Prints ``BENCH <name> <value>`` lines:
 
 * ``minibot_rtf``, ``ybot_rtf``, ``lizard_rtf``  mean over the four validation gaits, defaults
 * ``<robot>_rtf_one_setpoint_per_call``  the defaults with one set-point per solver call, as a
@@ -97,20 +98,24 @@ def _run(sim, gait, duration: float) -> Run:
 
 
 def interleaved(name: str, presets: dict, duration: float, repeats: int) -> dict[str, list[Run]]:
-    """Every validation gait at every preset, the presets interleaved, best CPU time of each."""
+    """Every validation gait at every preset, the presets interleaved, best CPU time of each.
+
+    The repeats are the outer loop, so that the runs of one gait lie minutes apart and a slow
+    spell of the machine does not spoil every run of it. Every timed run gets a system built
+    just before it (untimed, 5-20 ms): the system built last in a process runs fastest
+    (memory layout), and with one system per preset built in a fixed order the speed-ups over
+    0.2.0 (built last) came out 2-13 % low (``docs/notes/multibody-feed.md``, "Build order").
+    """
     morph = load_morphology(name)
-    sims = {k: build_robot(morph, s) for k, s in presets.items()}
-    out: dict[str, list[Run]] = {k: [] for k in presets}
-    for g in validation_gaits(name):
-        best: dict[str, Run] = {}
-        for _ in range(repeats):
-            for k, sim in sims.items():
-                r = _run(sim, g, duration)
-                if k not in best or r.rtf > best[k].rtf:
-                    best[k] = r
-        for k in presets:
-            out[k].append(best[k])
-    return out
+    gaits = validation_gaits(name)
+    best: dict[str, list[Run | None]] = {k: [None] * len(gaits) for k in presets}
+    for _ in range(repeats):
+        for i, g in enumerate(gaits):
+            for k, settings in presets.items():
+                r = _run(build_robot(morph, settings), g, duration)
+                if best[k][i] is None or r.rtf > best[k][i].rtf:
+                    best[k][i] = r
+    return best
 
 
 def displacements(name: str, settings: SimSettings, duration: float) -> list[np.ndarray]:
@@ -274,7 +279,7 @@ def main() -> None:
     ap.add_argument("--yamor", action="store_true", help="only the YaMoR figures")
     args = ap.parse_args()
     dur = 3.0 if args.quick else 10.0
-    rep = 1 if args.quick else 2
+    rep = 1 if args.quick else 3
     print(
         f"# machine: 10M-iteration Python loop took {machine_speed():.2f} s of CPU "
         "(typically 0.5-1 s on an unloaded core); load average "
