@@ -54,6 +54,14 @@ class ContactSettings:
         a sphere off the ground exerts no force, and the runs are bit-identical to runs with
         every sphere always active (measured, ``docs/notes/multibody-yamor-speed.md``);
         ``None`` keeps every sphere active.
+    block_gate_share : float
+        Inside a set-point block longer than the gate's 20 ms horizon the gate runs at every
+        set-point period (:class:`BlockGate`, ~30 us per update) if at least this share of the
+        spheres is above ``activation_margin`` at the block's start; otherwise every sphere
+        stays active for the block. 0.4: with ``corners="all"`` (~60 % of the spheres off the
+        ground) blocks run 1.3x faster with it; at ``"bottom"`` (Y-bot ~30 % off, Lizard and
+        Minibot under 10 %) the updates cost as much as they save or more
+        (``docs/notes/multibody-feed.md``). Exact either way.
     corners : str
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
         angles (on the 12 validation gaits the same crawls as every corner);
@@ -73,6 +81,7 @@ class ContactSettings:
     minimum_impact_velocity: float = 0.01
     corners: str = "bottom"
     activation_margin: float | None = 0.01
+    block_gate_share: float = 0.4
 
     def check(self) -> None:
         """Raise :class:`SettingsError` for an unknown corner choice or impact velocity."""
@@ -92,6 +101,11 @@ class ContactSettings:
             raise SettingsError(
                 f"ContactSettings.activation_margin must be None or a finite number > 0 m, "
                 f"got {m!r}"
+            )
+        b = self.block_gate_share
+        if not (isinstance(b, int | float) and not isinstance(b, bool) and 0.0 <= b <= 1.0):
+            raise SettingsError(
+                f"ContactSettings.block_gate_share must be a number from 0 to 1, got {b!r}"
             )
 
 
@@ -247,8 +261,10 @@ class ContactGate:
     height of every sphere above the ground from the body coordinates (one vectorised pass)
     and activates exactly those below ``margin`` now or at the end of the interval,
     extrapolated from the last interval's motion with a safety factor of 2; the others are
-    switched off (``activeConnector``). A sphere above the ground exerts no force, so the run
-    is the same; a sphere switched on again still holds its lift-off state.
+    switched off (``activeConnector``). Inside a set-point block, one solver call over many
+    intervals, :class:`BlockGate` does the same at every set-point period. A sphere above the
+    ground exerts no force, so the run is the same; a sphere switched on again still holds
+    its lift-off state.
 
     Parameters
     ----------
@@ -266,6 +282,9 @@ class ContactGate:
         Activation height of a sphere's lowest point above the ground, m.
     gravity : float
         Gravitational acceleration, m/s^2 (a sphere at rest may start to fall).
+    block_share : float
+        Least share of the spheres above the margin for the gate to run inside a set-point
+        block (``ContactSettings.block_gate_share``).
     """
 
     #: Factor on the last interval's approach when predicting the next interval's heights.
@@ -283,8 +302,10 @@ class ContactGate:
         radius: float,
         margin: float,
         gravity: float = 9.81,
+        block_share: float = 0.4,
     ) -> None:
         self.mbs = mbs
+        self.block_share = float(block_share)
         self.gravity = abs(float(gravity))
         self.contacts = [int(c) for c in contacts]
         self.margin = float(margin)
@@ -306,6 +327,7 @@ class ContactGate:
         self.intervals = 0
         self._z_prev: np.ndarray | None = None
         self._dt_prev = 0.0
+        self._t_prev: float | None = None  # time of the last update_at, s
 
     def heights(self) -> np.ndarray:
         """Height of each sphere's lowest point above the plane z = 0, m."""
@@ -314,11 +336,18 @@ class ContactGate:
         features = np.concatenate((q[:, 2:3], (e[:, :, None] * e[:, None, :]).reshape(-1, 16)), 1)
         return self._map @ features.ravel() - self.radius
 
+    def worth_running_in_blocks(self) -> bool:
+        """At least :attr:`block_share` of the spheres above the margin now."""
+        return bool(
+            np.count_nonzero(self.heights() >= self.margin) >= self.block_share * len(self.contacts)
+        )
+
     def reset(self) -> None:
         """Every sphere active again (a run starts with the assembled contact state)."""
         self._set(np.ones(len(self.contacts), dtype=bool))
         self._z_prev = None
         self._dt_prev = 0.0
+        self._t_prev = None
         self.switches = 0
         self.active_sum = 0
         self.intervals = 0
@@ -328,15 +357,37 @@ class ContactGate:
         """Mean number of active spheres per interval since the reset (all if none yet)."""
         return self.active_sum / self.intervals if self.intervals else float(len(self.active))
 
-    def update(self, dt: float) -> None:
-        """Choose the active spheres for the next ``dt`` s from the present state."""
+    def update(self, dt: float, now: float | None = None) -> None:
+        """Choose the active spheres for the next ``dt`` s from the present state.
+
+        For calls of one interval each: the approach rate is taken over the last update's
+        ``dt``, or, right after a set-point block (:meth:`update_at`), over the time since
+        that block's last update to ``now`` (s).
+        """
+        since = self._dt_prev if now is None or self._t_prev is None else now - self._t_prev
+        self._t_prev = None
+        self._choose(dt, since)
+
+    def update_at(self, dt: float, now: float) -> None:
+        """The same at time ``now`` (s) inside a long solver call (:class:`BlockGate`).
+
+        The approach rate is taken over the time since the last update; a re-solve from an
+        earlier time (``now`` before the last update) forgets the motion, so every sphere is
+        active for this update's ``dt``.
+        """
+        since = self._dt_prev if self._t_prev is None else now - self._t_prev
+        self._t_prev = now
+        self._choose(dt, since)
+
+    def _choose(self, dt: float, since: float) -> None:
+        """Activate the spheres that may come below the margin in ``dt`` s (``since``: s)."""
         z = self.heights()
-        if self._z_prev is None or dt > self.MAX_INTERVAL or not self.contacts:
+        if self._z_prev is None or dt > self.MAX_INTERVAL or since <= 0.0 or not self.contacts:
             self._z_prev, self._dt_prev = z, dt
             self._set(np.ones(len(self.contacts), dtype=bool))
             self._count()
             return
-        rate = np.minimum((z - self._z_prev) / self._dt_prev, 0.0)
+        rate = np.minimum((z - self._z_prev) / since, 0.0)
         low = z + self.SAFETY * (rate * dt - 0.5 * self.gravity * dt * dt)
         self._z_prev, self._dt_prev = z, dt
         self._set(np.minimum(z, low) < self.margin)
@@ -352,6 +403,53 @@ class ContactGate:
             self.switches += 1
         self.active = want
 
+
+class BlockGate:
+    """Runs a :class:`ContactGate` inside one long solver call (a set-point block).
+
+    Installed as Exudyn's PreStep user function for the call. At the first step that starts
+    ``period`` s or more after the last update, the gate is updated from the step's start
+    state for ``period + max_step`` s: up to the next update at the latest, which comes at
+    the start of the first step beginning ``period`` s later. A step retried at a smaller
+    size starts at the same time and changes nothing; a re-solve from an earlier time (a
+    recovery of the block) updates the gate at once, without its motion history (every
+    sphere active for a period).
+
+    Parameters
+    ----------
+    gate : ContactGate
+        The gate.
+    integ : Integrator
+        The integrator running the call (a step starts at the current time less the step).
+    t0 : float
+        Start of the call, s.
+    period : float
+        Time between updates, s (the set-point period).
+    max_step : float
+        Largest solver step, s.
+    """
+
+    def __init__(self, gate: ContactGate, integ, t0: float, period: float, max_step: float):
+        self.gate = gate
+        self.integ = integ
+        self.period = float(period)
+        self.horizon = float(period + max_step)
+        self._last: float | None = None
+        self._next = float(t0)
+
+    def __call__(self, mbs, t: float) -> bool:
+        it = self.integ.solver.it
+        start = float(it.currentTime - it.currentStepSize)
+        again = self._last is not None and start < self._last - _TIME_EPS
+        if again or start >= self._next - _TIME_EPS:
+            self.gate.update_at(self.horizon, start)
+            self._last = start
+            self._next = start + self.period
+        return True
+
+
+#: Tolerance on step start times, s (Exudyn sums step sizes into the time).
+_TIME_EPS = 1.0e-9
 
 
 def _height_map(body: np.ndarray, local: np.ndarray, n_bodies: int) -> np.ndarray:

@@ -122,10 +122,11 @@ class SimSettings:
         them ahead, segment by segment, so that one solver call covers them); 1: set-points
         one at a time only. Open-loop runs (:func:`run_gait`) use blocks of this size: the
         same commanded angles as one set-point per call, 1.1-1.35x faster on the Y1 robots
-        (``docs/notes/multibody-feed.md``). The contact gate is off during a block longer
-        than its 20 ms horizon: where most spheres are off the ground (``corners="all"``)
-        the gate is worth more (blocks 0.92x on the Y-bot, 0.84x on the Lizard), so use 1
-        there; the YaMoR settings (:meth:`online`) do.
+        (``docs/notes/multibody-feed.md``). Inside a block the contact gate runs at every
+        set-point period where enough spheres are off the ground
+        (``ContactSettings.block_gate_share``): with ``corners="all"`` blocks are then
+        1.25-1.35x faster than one set-point per call on the Y1 robots (without the gate
+        inside them they were 0.9-0.97x).
     """
 
     cof: float = 0.8
@@ -229,8 +230,9 @@ class SimSettings:
         YaMoR robot stay within 5 % of the stiff reference over 10 s
         (``tests/multibody/test_yamor.py``, ``docs/notes/multibody-yamor-speed.md``). Not
         validated for the Y1 robots, whose 11 g module halves made 3-5 ms steps slower.
-        One set-point per solver call (``setpoint_block = 1``): a block would switch off the
-        contact gate, worth more on these robots than the block.
+        One set-point per solver call (``setpoint_block = 1``), as validated; blocks of 16
+        (with the gate running inside them) ran these robots' gaits 1.24-1.45x faster, their
+        crawls within 5.4 % of one set-point per call, not validated against the reference.
 
         Parameters
         ----------

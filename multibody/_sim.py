@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from multibody._build import BuiltSystem, build_system
-from multibody._contact import ContactGate, ground_clearance, max_penetration
+from multibody._contact import BlockGate, ContactGate, ground_clearance, max_penetration
 from multibody._divergence import DivergenceCheck
 from multibody._exudyn import RotationMatrix2EulerParameters, exu
 from multibody._morphology import Morphology
@@ -80,6 +80,7 @@ class RobotSim:
                 cs.sphere_radius,
                 cs.activation_margin,
                 self.settings.gravity,
+                cs.block_gate_share,
             )
         self._read = Readout(self._sys, self.settings.gravity)
         self._ticks = 0
@@ -128,8 +129,9 @@ class RobotSim:
             ``recoveries`` (re-solves of intervals in which Exudyn failed, one or two per
             failed interval, see :meth:`advance`), ``contact_switches`` (contact spheres
             switched on or off by :attr:`ContactSettings.activation_margin`) and
-            ``active_contacts`` (the mean number of active spheres per :meth:`advance` call, a
-            float).
+            ``active_contacts`` (the mean number of active spheres per update of the gate:
+            one per :meth:`advance` call, one per set-point period inside a block where the
+            gate runs, a float).
         """
         st = self._integ.statistics()
         gate = self._gate
@@ -263,7 +265,7 @@ class RobotSim:
         self._targets = q[-1]
         self._integ.block = len(q) > 1
         try:
-            self._solve(len(q) * ticks, len(q) * period)
+            self._solve(len(q) * ticks, len(q) * period, period)
         finally:
             self._integ.block = False
 
@@ -285,18 +287,34 @@ class RobotSim:
             raise SettingsError(f"advance(dt): dt must be > 0 s, got {dt}")
         self._solve(int(round(dt * _TICKS_PER_S)), dt)
 
-    def _solve(self, ticks: int, dt: float) -> None:
-        """Solve the next ``ticks`` ns (``dt`` s; contact gate, retries), move the clock."""
+    def _solve(self, ticks: int, dt: float, period: float | None = None) -> None:
+        """Solve the next ``ticks`` ns (``dt`` s; contact gate, retries), move the clock.
+
+        ``period`` (s): set-points that far apart inside the call (a block); a call longer
+        than the gate's horizon then runs the gate at every period (:class:`BlockGate`) where
+        enough spheres are off the ground (``ContactSettings.block_gate_share``).
+        """
         t_end = (self._ticks + ticks) / _TICKS_PER_S
-        if self._gate is not None:
-            self._gate.update(dt)
-        solve_interval(
-            self._integ,
-            self.time,
-            t_end,
-            lambda t: self._divergence("advance", t),
-            self.morphology.name,
-        )
+        gate, in_call = self._gate, None
+        if gate is not None:
+            step = self.settings.solver.step_size
+            long_block = period is not None and dt > gate.MAX_INTERVAL >= period + step
+            if long_block and gate.worth_running_in_blocks():
+                in_call = BlockGate(gate, self._integ, self.time, period, step)
+                self._sys.mbs.SetPreStepUserFunction(in_call)
+            else:
+                gate.update(dt, self.time)
+        try:
+            solve_interval(
+                self._integ,
+                self.time,
+                t_end,
+                lambda t: self._divergence("advance", t),
+                self.morphology.name,
+            )
+        finally:
+            if in_call is not None:
+                self._sys.mbs.SetPreStepUserFunction(0)
         self._ticks += ticks
 
     # ------------------------------------------------------------------ sensors

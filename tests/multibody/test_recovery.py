@@ -13,11 +13,13 @@ import numpy as np
 import pytest
 
 from multibody import (
+    ContactSettings,
     SimSettings,
     SimulationDiverged,
     SineGait,
     build_robot,
     load_morphology,
+    validation_gaits,
 )
 
 
@@ -153,11 +155,11 @@ def test_reset_after_a_recovery_repeats_a_fresh_run():
     np.testing.assert_allclose(_drive(sim, 100), fresh, rtol=0, atol=1e-12)
 
 
-def _drive_blocks(sim, n_blocks=12, block=16, reinit_around=None):
+def _drive_blocks(sim, n_blocks=12, block=16, reinit_around=None, gait=GAIT):
     """Like ``_drive`` with set-point blocks of ``block`` 10 ms intervals per solver call."""
     p0 = sim.marker_pose()[1]
     for i in range(n_blocks):
-        qs = [GAIT.targets(sim.time + 0.01 * k) for k in range(block)]
+        qs = [gait.targets(sim.time + 0.01 * k) for k in range(block)]
         if i == reinit_around:
             sim._integ.init(sim._integ.state(), sim.time, True, 1.0)
         sim.advance_setpoints(qs, 0.01)
@@ -192,3 +194,23 @@ def test_a_failed_set_point_block_is_solved_again_as_a_block():
     sim.set_targets(GAIT.targets(sim.time))
     sim.advance(0.01)
     assert solver.recovery_steps[-1] == sv.recovery_steps == 10
+
+
+def test_a_failed_block_is_solved_again_with_the_gate_running_inside_it():
+    """Y-bot, every corner, the gate running inside blocks: a block that fails halfway is
+    solved again from its start (the gate without motion history) to the same result, bit
+    for bit, as the same failure with every sphere always active."""
+    morph = load_morphology("ybot")
+    gait = validation_gaits("ybot")[0]
+    runs = []
+    for margin in (0.01, None):
+        cs = ContactSettings(corners="all", activation_margin=margin)
+        sim = build_robot(morph, SimSettings(contact=cs))
+        sim._integ.solver = _FailingSolver(sim._integ.solver, fail_at={4})
+        runs.append((sim, _drive_blocks(sim, n_blocks=8, gait=gait)))
+    (gated, d_gated), (plain, d_plain) = runs
+    assert gated.solver_statistics()["recoveries"] == plain.solver_statistics()["recoveries"] == 1
+    assert gated.solver_statistics()["contact_switches"] > 0
+    np.testing.assert_array_equal(d_gated, d_plain)
+    sd_g, sd_p = gated._sys.mbs.systemData, plain._sys.mbs.systemData
+    np.testing.assert_array_equal(sd_g.GetODE2Coordinates(), sd_p.GetODE2Coordinates())

@@ -64,15 +64,20 @@ def test_gating_changes_nothing_but_the_cost(name):
     assert sa["active_contacts"] < 0.4 * gated.n_contacts
 
 
-def test_a_dropped_robot_lands_on_gated_spheres():
-    """Dropped from 3 cm: the falling spheres are switched on in time (same run as ungated)."""
+@pytest.mark.parametrize("blocks", [False, True])
+def test_a_dropped_robot_lands_on_gated_spheres(blocks):
+    """Dropped from 3 cm: the falling spheres are switched on in time (same run as ungated),
+    between calls of one interval and inside blocks of 16 held set-points (``BlockGate``)."""
     morph = load_morphology("yamor_quadruped")
     runs = []
     for cs in (ALL, ALL_UNGATED):
         sim = build_robot(morph, SimSettings(contact=cs))
         sim.reset(height=0.03)
-        for _ in range(60):
-            sim.advance(0.01)
+        for _ in range(4 if blocks else 60):
+            if blocks:
+                sim.advance_setpoints(np.zeros((16, sim.n_joints)), 0.01)
+            else:
+                sim.advance(0.01)
         runs.append(sim)
     gated, plain = runs
     np.testing.assert_array_equal(_coords(gated), _coords(plain))
