@@ -421,30 +421,30 @@ class BlockGate:
         The gate.
     integ : Integrator
         The integrator running the call (a step starts at the current time less the step).
-    t0 : float
-        Start of the call, s.
     period : float
         Time between updates, s (the set-point period).
     max_step : float
         Largest solver step, s.
     """
 
-    def __init__(self, gate: ContactGate, integ, t0: float, period: float, max_step: float):
+    def __init__(self, gate: ContactGate, integ, period: float, max_step: float):
         self.gate = gate
         self.integ = integ
         self.period = float(period)
         self.horizon = float(period + max_step)
-        self._last: float | None = None
-        self._next = float(t0)
+        self._last: float | None = None  # start of the step of the last update, s
 
     def __call__(self, mbs, t: float) -> bool:
         it = self.integ.solver.it
         start = float(it.currentTime - it.currentStepSize)
-        again = self._last is not None and start < self._last - _TIME_EPS
-        if again or start >= self._next - _TIME_EPS:
+        last = self._last
+        if (
+            last is None  # the call's first step
+            or start >= last + self.period - _TIME_EPS
+            or start < last - _TIME_EPS  # solved again from an earlier time
+        ):
             self.gate.update_at(self.horizon, start)
             self._last = start
-            self._next = start + self.period
         return True
 
 

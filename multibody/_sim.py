@@ -300,7 +300,7 @@ class RobotSim:
             step = self.settings.solver.step_size
             long_block = period is not None and dt > gate.MAX_INTERVAL >= period + step
             if long_block and gate.worth_running_in_blocks():
-                in_call = BlockGate(gate, self._integ, self.time, period, step)
+                in_call = BlockGate(gate, self._integ, period, step)
                 self._sys.mbs.SetPreStepUserFunction(in_call)
             else:
                 gate.update(dt, self.time)

@@ -73,7 +73,7 @@ def test_the_block_gate_updates_once_a_period_and_forgets_on_a_re_solve():
     it = SimpleNamespace(currentTime=0.0, currentStepSize=0.002)
     integ = SimpleNamespace(solver=SimpleNamespace(it=it))
     t0 = sim.time
-    bg = BlockGate(gate, integ, t0, period=0.01, max_step=0.002)
+    bg = BlockGate(gate, integ, period=0.01, max_step=0.002)
     assert bg.horizon == pytest.approx(0.012)
     n0 = gate.intervals
 
