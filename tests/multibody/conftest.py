@@ -24,3 +24,14 @@ def run_sine(name, amp, phase, T, settings=None, freq=1.0, ramp=1.0, offset=None
 @pytest.fixture
 def sine():
     return run_sine
+
+
+def sim_state(sim) -> np.ndarray:
+    """Every ODE2 coordinate and velocity of a RobotSim, one array (bit-for-bit comparisons)."""
+    sd = sim._sys.mbs.systemData
+    return np.concatenate([sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()])
+
+
+@pytest.fixture
+def state():
+    return sim_state

@@ -25,13 +25,8 @@ from multibody import (
 from multibody._contact import BlockGate
 
 
-def _coords(sim) -> np.ndarray:
-    sd = sim._sys.mbs.systemData
-    return np.concatenate([sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()])
-
-
 @pytest.mark.parametrize(("corners", "share"), [("bottom", 0.0), ("all", 0.4)])
-def test_gating_in_blocks_changes_nothing_but_the_cost(corners, share):
+def test_gating_in_blocks_changes_nothing_but_the_cost(corners, share, state):
     """Y-bot in blocks of 16: the same run to the last bit as ungated, fewer contacts."""
     morph = load_morphology("ybot")
     gait = validation_gaits("ybot")[0]
@@ -39,7 +34,7 @@ def test_gating_in_blocks_changes_nothing_but_the_cost(corners, share):
     gated = build_robot(morph, SimSettings(contact=cs))
     plain = build_robot(morph, SimSettings(contact=replace(cs, activation_margin=None)))
     a, b = run_gait(gated, gait, 2.0), run_gait(plain, gait, 2.0)
-    np.testing.assert_array_equal(_coords(gated), _coords(plain))
+    np.testing.assert_array_equal(state(gated), state(plain))
     np.testing.assert_array_equal(a.displacement, b.displacement)
     sa, sb = gated.solver_statistics(), plain.solver_statistics()
     for k in ("steps", "newton_iterations", "jacobians", "discontinuous_iterations"):

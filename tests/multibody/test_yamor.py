@@ -22,11 +22,6 @@ ALL = ContactSettings(corners="all")
 ALL_UNGATED = ContactSettings(corners="all", activation_margin=None)
 
 
-def _coords(sim) -> np.ndarray:
-    sd = sim._sys.mbs.systemData
-    return np.concatenate([sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()])
-
-
 def test_gate_heights_are_the_contact_spheres_heights():
     """The gate's vectorised heights equal Exudyn's marker positions minus the radius."""
     sim = build_robot(load_morphology("yamor_tripod"), SimSettings(contact=ALL, setpoint_block=1))
@@ -46,7 +41,7 @@ def test_gate_heights_are_the_contact_spheres_heights():
 
 
 @pytest.mark.parametrize("name", ["yamor_tripod", "yamor_snake"])
-def test_gating_changes_nothing_but_the_cost(name):
+def test_gating_changes_nothing_but_the_cost(name, state):
     """Spheres above the margin switched off: the same run to the last bit, fewer contacts."""
     morph = load_morphology(name)
     gait = validation_gaits(name)[0]
@@ -54,7 +49,7 @@ def test_gating_changes_nothing_but_the_cost(name):
     plain = build_robot(morph, SimSettings(contact=ALL_UNGATED, setpoint_block=1))
     a = run_gait(gated, gait, 1.5)
     b = run_gait(plain, gait, 1.5)
-    np.testing.assert_array_equal(_coords(gated), _coords(plain))
+    np.testing.assert_array_equal(state(gated), state(plain))
     np.testing.assert_array_equal(a.displacement, b.displacement)
     sa, sb = gated.solver_statistics(), plain.solver_statistics()
     for k in ("steps", "newton_iterations", "jacobians", "discontinuous_iterations"):
@@ -65,7 +60,7 @@ def test_gating_changes_nothing_but_the_cost(name):
 
 
 @pytest.mark.parametrize("blocks", [False, True])
-def test_a_dropped_robot_lands_on_gated_spheres(blocks):
+def test_a_dropped_robot_lands_on_gated_spheres(blocks, state):
     """Dropped from 3 cm: the falling spheres are switched on in time (same run as ungated),
     between calls of one interval and inside blocks of 16 held set-points (``BlockGate``)."""
     morph = load_morphology("yamor_quadruped")
@@ -80,7 +75,7 @@ def test_a_dropped_robot_lands_on_gated_spheres(blocks):
                 sim.advance(0.01)
         runs.append(sim)
     gated, plain = runs
-    np.testing.assert_array_equal(_coords(gated), _coords(plain))
+    np.testing.assert_array_equal(state(gated), state(plain))
     assert gated.max_penetration() < 1e-3 and gated.upright()
     assert gated.solver_statistics()["contact_switches"] > 0
 
