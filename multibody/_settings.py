@@ -209,8 +209,12 @@ class SimSettings:
     def v0_2(cls, cof: float = 0.8, contact: str | ContactSettings = "default") -> SimSettings:
         """The defaults of version 0.2.0: zero hold, 25 Newton iterations, no set-point blocks.
 
-        Kept as a named preset for comparisons (``benchmarks/bench_multibody.py``).
+        Kept as a named preset for comparisons (``benchmarks/bench_multibody.py``). A contact
+        model given by name has every sphere active (``activation_margin = None``): the
+        contact gate came after 0.2.0. A :class:`ContactSettings` is used as given.
         """
+        if isinstance(contact, str):
+            contact = replace(CONTACT_MODELS.make(contact), activation_margin=None)
         return cls(
             cof=cof,
             contact=contact,

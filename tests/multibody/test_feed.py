@@ -127,6 +127,12 @@ def test_the_0_2_preset_is_zero_hold_with_25_newton_iterations():
     assert st.feed_settings.kind == "zero_hold" and st.solver.max_iterations == 25
     assert SimSettings().feed_settings.kind == "interpolate"
     assert SimSettings().solver.max_iterations == 5
+    # 0.2.0 had no contact gate: every sphere active, unless the caller's settings say otherwise
+    assert st.contact_settings.activation_margin is None
+    assert SimSettings().contact_settings.activation_margin == 0.01
+    own = ContactSettings(activation_margin=0.02)
+    assert SimSettings.v0_2(contact=own).contact_settings is own
+    assert SimSettings.v0_2(contact="sweep").contact_settings.stiffness == 1.0e3
     sim = build_robot(load_morphology("minibot"), st)
     sim.set_targets([0.3, -0.2])
     sim.advance(0.01)
