@@ -49,19 +49,22 @@ class ContactSettings:
     minimum_impact_velocity : float
         Lower bound of the impact velocity in the damping of impact models 1 and 2, m/s.
     activation_margin : float or None
-        Height above the ground, m, below which a corner sphere's contact is active (10 mm);
+        Height above the ground, m, below which a corner sphere's contact is active (3 mm);
         higher spheres are switched off between set-point intervals (``ContactGate``). Exact:
         a sphere off the ground exerts no force, and the runs are bit-identical to runs with
-        every sphere always active (measured, ``docs/notes/multibody-yamor-speed.md``);
-        ``None`` keeps every sphere active.
-    block_gate_share : float
+        every sphere always active (measured, ``docs/notes/multibody-yamor-speed.md``; at 3 mm
+        no switched-off sphere came closer than 2.9 mm to the ground at any step, random gaits
+        of up to 1.4 rad and 2.5 Hz included, ``docs/notes/multibody-feed.md``); ``None``
+        keeps every sphere active.
+    block_gate_min_off : int
         Inside a set-point block longer than the gate's 20 ms horizon the gate runs at every
-        set-point period (:class:`BlockGate`, ~30 us per update) if at least this share of the
-        spheres is above ``activation_margin`` at the block's start; otherwise every sphere
-        stays active for the block. 0.4: with ``corners="all"`` (~60 % of the spheres off the
-        ground) blocks run 1.3x faster with it; at ``"bottom"`` (Y-bot ~30 % off, Lizard and
-        Minibot under 10 %) the updates cost as much as they save or more
-        (``docs/notes/multibody-feed.md``). Exact either way.
+        set-point period (:class:`BlockGate`, ~30 us per update) if at least this many spheres
+        are above ``activation_margin`` at the block's start; otherwise every sphere stays
+        active for the block. 16: an update costs about what eight switched-off spheres save
+        over a set-point period, and fewer are off later in a block than at its start
+        (Minibot at ``"bottom"``, 16 spheres, ~6 off: the gate in blocks 3-10 % slower with
+        8-12; Y-bot and Lizard, 20-40 off: 5-8 % faster with 8-20;
+        ``docs/notes/multibody-feed.md``). Exact either way.
     corners : str
         ``"bottom"`` (default): the corners of each block that face the ground at zero joint
         angles (on the 12 validation gaits the same crawls as every corner);
@@ -80,8 +83,8 @@ class ContactSettings:
     restitution: float = 0.3
     minimum_impact_velocity: float = 0.01
     corners: str = "bottom"
-    activation_margin: float | None = 0.01
-    block_gate_share: float = 0.4
+    activation_margin: float | None = 0.003
+    block_gate_min_off: int = 16
 
     def check(self) -> None:
         """Raise :class:`SettingsError` for an unknown corner choice or impact velocity."""
@@ -102,10 +105,10 @@ class ContactSettings:
                 f"ContactSettings.activation_margin must be None or a finite number > 0 m, "
                 f"got {m!r}"
             )
-        b = self.block_gate_share
-        if not (isinstance(b, int | float) and not isinstance(b, bool) and 0.0 <= b <= 1.0):
+        k = self.block_gate_min_off
+        if not (isinstance(k, int) and not isinstance(k, bool) and k >= 0):
             raise SettingsError(
-                f"ContactSettings.block_gate_share must be a number from 0 to 1, got {b!r}"
+                f"ContactSettings.block_gate_min_off must be an integer >= 0, got {k!r}"
             )
 
 
@@ -282,9 +285,9 @@ class ContactGate:
         Activation height of a sphere's lowest point above the ground, m.
     gravity : float
         Gravitational acceleration, m/s^2 (a sphere at rest may start to fall).
-    block_share : float
-        Least share of the spheres above the margin for the gate to run inside a set-point
-        block (``ContactSettings.block_gate_share``).
+    block_min_off : int
+        Least number of spheres above the margin for the gate to run inside a set-point
+        block (``ContactSettings.block_gate_min_off``).
     """
 
     #: Factor on the last interval's approach when predicting the next interval's heights.
@@ -302,10 +305,10 @@ class ContactGate:
         radius: float,
         margin: float,
         gravity: float = 9.81,
-        block_share: float = 0.4,
+        block_min_off: int = 16,
     ) -> None:
         self.mbs = mbs
-        self.block_share = float(block_share)
+        self.block_min_off = int(block_min_off)
         self.gravity = abs(float(gravity))
         self.contacts = [int(c) for c in contacts]
         self.margin = float(margin)
@@ -337,10 +340,8 @@ class ContactGate:
         return self._map @ features.ravel() - self.radius
 
     def worth_running_in_blocks(self) -> bool:
-        """At least :attr:`block_share` of the spheres above the margin now."""
-        return bool(
-            np.count_nonzero(self.heights() >= self.margin) >= self.block_share * len(self.contacts)
-        )
+        """At least :attr:`block_min_off` spheres above the margin now."""
+        return bool(np.count_nonzero(self.heights() >= self.margin) >= self.block_min_off)
 
     def reset(self) -> None:
         """Every sphere active again (a run starts with the assembled contact state)."""

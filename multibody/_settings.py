@@ -124,7 +124,7 @@ class SimSettings:
         same commanded angles as one set-point per call, 1.1-1.35x faster on the Y1 robots
         (``docs/notes/multibody-feed.md``). Inside a block the contact gate runs at every
         set-point period where enough spheres are off the ground
-        (``ContactSettings.block_gate_share``): with ``corners="all"`` blocks are then
+        (``ContactSettings.block_gate_min_off``): with ``corners="all"`` blocks are then
         1.25-1.34x faster than one set-point per call on the Y1 robots (without the gate
         inside them 0.91-0.97x on the Y-bot and the Lizard, 1.20x on the Minibot).
     """

@@ -80,7 +80,7 @@ class RobotSim:
                 cs.sphere_radius,
                 cs.activation_margin,
                 self.settings.gravity,
-                cs.block_gate_share,
+                cs.block_gate_min_off,
             )
         self._read = Readout(self._sys, self.settings.gravity)
         self._ticks = 0
@@ -292,7 +292,7 @@ class RobotSim:
 
         ``period`` (s): set-points that far apart inside the call (a block); a call longer
         than the gate's horizon then runs the gate at every period (:class:`BlockGate`) where
-        enough spheres are off the ground (``ContactSettings.block_gate_share``).
+        enough spheres are off the ground (``ContactSettings.block_gate_min_off``).
         """
         t_end = (self._ticks + ticks) / _TICKS_PER_S
         gate, in_call = self._gate, None

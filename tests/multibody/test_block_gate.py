@@ -25,12 +25,12 @@ from multibody import (
 from multibody._contact import BlockGate
 
 
-@pytest.mark.parametrize(("corners", "share"), [("bottom", 0.0), ("all", 0.4)])
-def test_gating_in_blocks_changes_nothing_but_the_cost(corners, share, state):
+@pytest.mark.parametrize(("corners", "min_off"), [("bottom", 0), ("all", 16)])
+def test_gating_in_blocks_changes_nothing_but_the_cost(corners, min_off, state):
     """Y-bot in blocks of 16: the same run to the last bit as ungated, fewer contacts."""
     morph = load_morphology("ybot")
     gait = validation_gaits("ybot")[0]
-    cs = ContactSettings(corners=corners, block_gate_share=share)
+    cs = ContactSettings(corners=corners, block_gate_min_off=min_off)
     gated = build_robot(morph, SimSettings(contact=cs))
     plain = build_robot(morph, SimSettings(contact=replace(cs, activation_margin=None)))
     a, b = run_gait(gated, gait, 2.0), run_gait(plain, gait, 2.0)
@@ -41,22 +41,28 @@ def test_gating_in_blocks_changes_nothing_but_the_cost(corners, share, state):
         assert sa[k] == sb[k], k
     assert sb["contact_switches"] == 0
     assert sa["contact_switches"] > 50
-    # about 10 of 35 bottom spheres are off the ground at a time, 40 of 70 with every corner
-    assert sa["active_contacts"] < (0.85 if corners == "bottom" else 0.5) * gated.n_contacts
+    # over these 2 s (the standing start included) about 22 of 35 bottom spheres are active
+    # at a time, under 28 of 70 with every corner (10 s: 16 of 35)
+    assert sa["active_contacts"] < (0.7 if corners == "bottom" else 0.4) * gated.n_contacts
 
 
 def test_blocks_keep_every_sphere_active_where_few_are_off_the_ground():
-    """Lizard at its bottom corners (2 of 54 off): the gate does not run inside blocks."""
-    sim = build_robot(load_morphology("lizard"), SimSettings())
-    run_gait(sim, validation_gaits("lizard")[0], 1.0)
+    """Minibot at its bottom corners (16 spheres, ~6 off): the gate does not run in blocks."""
+    sim = build_robot(load_morphology("minibot"), SimSettings())
+    run_gait(sim, validation_gaits("minibot")[0], 1.0)
     st = sim.solver_statistics()
     assert st["contact_switches"] == 0 and st["active_contacts"] == sim.n_contacts
+    # the same robot with a lower bar runs the gate in its blocks
+    cs = ContactSettings(block_gate_min_off=4)
+    sim = build_robot(load_morphology("minibot"), SimSettings(contact=cs))
+    run_gait(sim, validation_gaits("minibot")[0], 1.0)
+    assert sim.solver_statistics()["contact_switches"] > 0
 
 
-@pytest.mark.parametrize("bad", [-0.1, 1.5, math.nan, "half", True])
-def test_bad_block_gate_share_is_refused(bad):
-    with pytest.raises(SettingsError, match="block_gate_share must be a number from 0 to 1"):
-        SimSettings(contact=ContactSettings(block_gate_share=bad))
+@pytest.mark.parametrize("bad", [-1, 1.5, math.nan, "half", True])
+def test_bad_block_gate_min_off_is_refused(bad):
+    with pytest.raises(SettingsError, match="block_gate_min_off must be an integer >= 0"):
+        SimSettings(contact=ContactSettings(block_gate_min_off=bad))
 
 
 def test_the_block_gate_updates_once_a_period_and_forgets_on_a_re_solve():

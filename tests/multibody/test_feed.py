@@ -129,7 +129,7 @@ def test_the_0_2_preset_is_zero_hold_with_25_newton_iterations():
     assert SimSettings().solver.max_iterations == 5
     # 0.2.0 had no contact gate: every sphere active, unless the caller's settings say otherwise
     assert st.contact_settings.activation_margin is None
-    assert SimSettings().contact_settings.activation_margin == 0.01
+    assert SimSettings().contact_settings.activation_margin == 0.003
     own = ContactSettings(activation_margin=0.02)
     assert SimSettings.v0_2(contact=own).contact_settings is own
     assert SimSettings.v0_2(contact="sweep").contact_settings.stiffness == 1.0e3
