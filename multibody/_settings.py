@@ -121,7 +121,7 @@ class SimSettings:
         Most set-points one :meth:`RobotSim.advance_setpoints` call may carry (the feed holds
         them ahead, segment by segment, so that one solver call covers them); 1: set-points
         one at a time only. Open-loop runs (:func:`run_gait`) use blocks of this size: the
-        same commanded angles as one set-point per call, 1.1-1.35x faster on the Y1 robots
+        same commanded angles as one set-point per call, 1.27-1.52x faster on the Y1 robots
         (``docs/notes/multibody-feed.md``). Inside a block the contact gate runs at every
         set-point period where enough spheres are off the ground
         (``ContactSettings.block_gate_min_off``): with ``corners="all"`` blocks are then
