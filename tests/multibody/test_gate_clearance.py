@@ -66,8 +66,7 @@ def test_no_switched_off_sphere_comes_within_half_the_margin(robot, corners, blo
         return done
 
     monkeypatch.setattr(_contact.BlockGate, "__call__", block_gate_then_check)
-    n_joints = build_robot(morph, settings).n_joints
-    for gait in _random_gaits(n_joints, 2, seed=7):
+    for gait in _random_gaits(len(morph.joint_names), 2, seed=7):
         gated = build_robot(morph, settings)
         if block == 1:  # calls of one set-point: check at every step start
 

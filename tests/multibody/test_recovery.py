@@ -196,7 +196,7 @@ def test_a_failed_set_point_block_is_solved_again_as_a_block():
     assert solver.recovery_steps[-1] == sv.recovery_steps == 10
 
 
-def test_a_failed_block_is_solved_again_with_the_gate_running_inside_it():
+def test_a_failed_block_is_solved_again_with_the_gate_running_inside_it(state):
     """Y-bot, every corner, the gate running inside blocks: a block that fails halfway is
     solved again from its start (the gate without motion history) to the same result, bit
     for bit, as the same failure with every sphere always active."""
@@ -212,5 +212,4 @@ def test_a_failed_block_is_solved_again_with_the_gate_running_inside_it():
     assert gated.solver_statistics()["recoveries"] == plain.solver_statistics()["recoveries"] == 1
     assert gated.solver_statistics()["contact_switches"] > 0
     np.testing.assert_array_equal(d_gated, d_plain)
-    sd_g, sd_p = gated._sys.mbs.systemData, plain._sys.mbs.systemData
-    np.testing.assert_array_equal(sd_g.GetODE2Coordinates(), sd_p.GetODE2Coordinates())
+    np.testing.assert_array_equal(state(gated), state(plain))
